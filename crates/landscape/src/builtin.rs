@@ -1,0 +1,67 @@
+//! Built-in landscapes, named `builtin:NAME` on the command line.
+//!
+//! Until the FE crate produces the double-shell tables, the study's array
+//! shell is represented by an **analytic stand-in**: a quartic with
+//! `k_s = 250 N/m`, `H = 15 mm`, `a = 1.1e-3 m^2`, `m = 30 g`. Its numbers
+//! are plausible for the study's shell (barrier `k_s H^2/4 = 14 mJ`, about
+//! `0.1 mu R H T_total`; `a` about half the tube area) but are NOT FE
+//! results; every landscape built here carries `stand_in = true` so that
+//! outputs can say so.
+
+use crate::{Biased, Interpolation, Landscape, LandscapeError, Law, Polarity, Quartic};
+
+/// Name of the default landscape of the array model.
+pub const DEFAULT: &str = "paper-standin";
+
+/// `(name, description)` of every built-in.
+pub const NAMES: &[(&str, &str)] = &[
+    (
+        "paper-standin",
+        "analytic stand-in for the study's double shell: quartic ks=250 N/m, H=15 mm, a=1.1e-3 m2, m=30 g",
+    ),
+    (
+        "tunable-standin",
+        "analytic stand-in for a charged tunable shell: the paper stand-in biased by a 5 mJ release (forward polarity)",
+    ),
+];
+
+fn paper_quartic() -> Result<Quartic, LandscapeError> {
+    Quartic::new(250.0, 0.015, 1.1e-3)
+}
+
+/// Look up a built-in by name.
+pub fn lookup(name: &str, _interpolation: Interpolation) -> Result<Landscape, LandscapeError> {
+    let label = format!("builtin:{name}");
+    let land = match name {
+        "paper-standin" => Landscape::new(Law::Quartic(paper_quartic()?), label)?,
+        "tunable-standin" => Landscape::new(
+            Law::Biased(Biased::new(paper_quartic()?, 0.005, Polarity::Forward)?),
+            label,
+        )?,
+        _ => {
+            return Err(LandscapeError::UnknownBuiltin {
+                name: name.to_string(),
+                known: NAMES.iter().map(|n| n.0).collect::<Vec<_>>().join(", "),
+            })
+        }
+    };
+    let mut land = land.with_mass(0.03)?;
+    land.stand_in = true;
+    Ok(land)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn every_listed_builtin_loads() {
+        for (name, _) in NAMES {
+            let l = lookup(name, Interpolation::Spline).unwrap();
+            assert!(l.stand_in);
+            assert_eq!(l.mass, Some(0.03));
+        }
+        assert!(lookup(DEFAULT, Interpolation::Spline).is_ok());
+    }
+}
