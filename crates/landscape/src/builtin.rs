@@ -29,8 +29,17 @@ fn paper_quartic() -> Result<Quartic, LandscapeError> {
     Quartic::new(250.0, 0.015, 1.1e-3)
 }
 
-/// Look up a built-in by name.
+/// Aliases that follow the project's current defaults: `default` is the
+/// array shell, `tunable` the charged tunable shell.
+pub const ALIASES: &[(&str, &str)] = &[("default", DEFAULT), ("tunable", "tunable-standin")];
+
+/// Look up a built-in by name (or alias).
 pub fn lookup(name: &str, _interpolation: Interpolation) -> Result<Landscape, LandscapeError> {
+    let name = ALIASES
+        .iter()
+        .find(|a| a.0 == name)
+        .map(|a| a.1)
+        .unwrap_or(name);
     let label = format!("builtin:{name}");
     let land = match name {
         "paper-standin" => Landscape::new(Law::Quartic(paper_quartic()?), label)?,
@@ -41,7 +50,12 @@ pub fn lookup(name: &str, _interpolation: Interpolation) -> Result<Landscape, La
         _ => {
             return Err(LandscapeError::UnknownBuiltin {
                 name: name.to_string(),
-                known: NAMES.iter().map(|n| n.0).collect::<Vec<_>>().join(", "),
+                known: NAMES
+                    .iter()
+                    .map(|n| n.0)
+                    .chain(ALIASES.iter().map(|a| a.0))
+                    .collect::<Vec<_>>()
+                    .join(", "),
             })
         }
     };
@@ -63,5 +77,11 @@ mod tests {
             assert_eq!(l.mass, Some(0.03));
         }
         assert!(lookup(DEFAULT, Interpolation::Spline).is_ok());
+        for (alias, target) in ALIASES {
+            assert_eq!(
+                lookup(alias, Interpolation::Spline).unwrap().label,
+                format!("builtin:{target}")
+            );
+        }
     }
 }

@@ -1,1 +1,46 @@
-fn main() {}
+//! `shellwave`: bistable elastomer shells and the transition waves that run
+//! through arrays of them.
+
+mod commands;
+mod figures;
+mod output;
+mod scenario;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "shellwave", version, about = "Bistable shells and transition waves in arrays of them")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a transition wave in an array of shells (default: the published N = 10 case)
+    Chain(commands::chain::ChainArgs),
+    /// Regenerate a figure of the study from simulation records
+    Figure(commands::figure::FigureArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Chain(a)) => commands::chain::run(a),
+        Some(Command::Figure(a)) => commands::figure::run(a),
+        None => {
+            use clap::CommandFactory;
+            let _ = Cli::command().print_help();
+            println!();
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

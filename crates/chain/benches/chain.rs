@@ -1,0 +1,55 @@
+//! Benchmarks of the array simulator (issue: foundation).
+//!
+//! * `n10`: the published N = 10 forward case (tanh drive, beta = 2.5 kg/s,
+//!   t in [0, 1 s], rtol 1e-9, atol 1e-12) on the stand-in quartic;
+//! * `n500_quartic` / `n500_table`: N = 500, beta = 0, t in [0, 1.5 s],
+//!   rtol 1e-9, atol 1e-12, with the quartic and with the same quartic
+//!   tabulated at 521 nodes over [-H/2, 5H/2] (cubic-spline interpolation).
+//!
+//! The same problems are solved with scipy by
+//! `scripts/peer/compare_scipy.py`, which prints the side-by-side figures.
+//! Energy tracking is off here, as in the scipy peer.
+
+use chain::testing::{published, standin_quartic};
+use chain::{simulate, Direction, Scenario};
+use criterion::{criterion_group, criterion_main, Criterion};
+use landscape::{Interpolation, Landscape};
+use std::hint::black_box;
+use std::sync::Arc;
+
+fn table_landscape() -> Arc<Landscape> {
+    let q = standin_quartic();
+    let h = q.half_travel();
+    let data = q.sample(-0.5 * h, 2.5 * h, 521);
+    match Landscape::from_table(data, Interpolation::Spline, "quartic table (521 nodes)") {
+        Ok(l) => Arc::new(l),
+        Err(e) => panic!("table: {e}"),
+    }
+}
+
+fn n500(land: Arc<Landscape>) -> Scenario {
+    let mut sc = published(500, land, Direction::Forward);
+    for s in &mut sc.shells {
+        s.damping = 0.0;
+    }
+    sc.solver.t_end = 1.5;
+    sc.solver.energy = false;
+    sc
+}
+
+fn benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("chain");
+    g.sample_size(20);
+    let mut n10 = published(10, standin_quartic(), Direction::Forward);
+    n10.solver.energy = false;
+    g.bench_function("n10", |b| b.iter(|| simulate(black_box(&n10))));
+    g.sample_size(10);
+    let q = n500(standin_quartic());
+    g.bench_function("n500_quartic", |b| b.iter(|| simulate(black_box(&q))));
+    let t = n500(table_landscape());
+    g.bench_function("n500_table", |b| b.iter(|| simulate(black_box(&t))));
+    g.finish();
+}
+
+criterion_group!(chain_benches, benches);
+criterion_main!(chain_benches);

@@ -1,0 +1,35 @@
+//! Errors of array simulations.
+
+/// Why a simulation could not be set up or finished.
+#[derive(Debug, thiserror::Error)]
+pub enum ChainError {
+    /// A parameter is out of range; `name` is the user-facing field.
+    #[error("invalid parameter '{name}' = {value}: {why}")]
+    InvalidParameter {
+        /// field name (as in scenario files and flags)
+        name: String,
+        /// its value
+        value: String,
+        /// what is wrong
+        why: String,
+    },
+    /// A tube's gas volume reached zero: the model left its range.
+    #[error("tube {tube} collapsed (volume <= 0) at t = {t} s: the shells overlap; reduce the drive or lengthen the tubes")]
+    TubeCollapsed {
+        /// tube index 0..=N
+        tube: usize,
+        /// time, s
+        t: f64,
+    },
+    /// The integrator failed.
+    #[error("integration failed: {0}")]
+    Integrator(#[from] ode::OdeError),
+}
+
+pub(crate) fn invalid(name: &str, value: impl ToString, why: &str) -> ChainError {
+    ChainError::InvalidParameter {
+        name: name.to_string(),
+        value: value.to_string(),
+        why: why.to_string(),
+    }
+}

@@ -1,0 +1,338 @@
+//! The array's equations of motion (spec section 4) as an ODE system.
+//!
+//! For every integrated shell `s` (mass `m`, damping `beta`):
+//! `m u_s'' + beta u_s' + U_s'(u_s) = F_s`, `F_s = c_s (dp_s - dp_{s+1})`,
+//! with `c_s = A` (paper coupling) or `c_s = dV_s'(u_s)` (work coupling),
+//! and tube pressures from [`crate::gas`]. The state is
+//! `y = [u of the free shells, v of the free shells, D, W, N]` where the
+//! last three are quadratures (excluded from error control):
+//! * `D' = sum beta v^2` — dissipated energy,
+//! * `W'` — power of the drive: `dp_in dV'(u) v` through the driven tube,
+//!   or `dp dV'(u_p) u_p'` of the prescribed shell on its enclosed neighbour,
+//! * `N' = sum v_s (c_s - dV_s'(u_s)) (dp_s - dp_{s+1})` — work of the paper
+//!   coupling beyond the potential (0 for the work coupling).
+//!
+//! Then `E + D - W - N` is constant, with `E` = kinetic + shell + gas energy
+//! of the integrated system ([`Model::energy`]).
+
+use crate::gas;
+use crate::layout::{Layout, TubeKind};
+use crate::params::{Coupling, Direction, Excitation, Scenario};
+use landscape::Landscape;
+use std::sync::Arc;
+
+/// Number of quadrature components appended to the state.
+pub const N_QUAD: usize = 3;
+
+/// Immutable description of the array, shared by right-hand side and
+/// observers.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// shells and tubes
+    pub layout: Layout,
+    /// per shell
+    pub landscapes: Vec<Arc<Landscape>>,
+    /// per shell, kg
+    pub mass: Vec<f64>,
+    /// per shell, kg/s
+    pub damping: Vec<f64>,
+    /// per shell: initial displacement u^0
+    pub u0: Vec<f64>,
+    /// per shell: dV(u^0)
+    pub dv0: Vec<f64>,
+    /// per shell: U(u^0)
+    pub energy0: Vec<f64>,
+    /// tube area
+    pub area: f64,
+    /// tube volume V0
+    pub v0: f64,
+    /// p_atm
+    pub p_atm: f64,
+    /// coupling
+    pub coupling: Coupling,
+    /// launch end
+    pub direction: Direction,
+    /// drive
+    pub excitation: Excitation,
+}
+
+/// Scratch buffers for one evaluation of the forces.
+#[derive(Debug, Clone)]
+pub struct Scratch {
+    /// displacement of every shell
+    pub u: Vec<f64>,
+    /// velocity of every shell (prescribed: analytic)
+    pub v: Vec<f64>,
+    /// U'(u_s)
+    pub force: Vec<f64>,
+    /// dV(u_s) - dV(u^0_s)
+    pub dv: Vec<f64>,
+    /// dV'(u_s)
+    pub dv_slope: Vec<f64>,
+    /// gauge pressure of tubes 0..=N
+    pub dp: Vec<f64>,
+    /// volume of tubes 0..=N (enclosed ones)
+    pub volume: Vec<f64>,
+}
+
+impl Scratch {
+    /// Buffers for `n` shells.
+    pub fn new(n: usize) -> Self {
+        Scratch {
+            u: vec![0.0; n],
+            v: vec![0.0; n],
+            force: vec![0.0; n],
+            dv: vec![0.0; n],
+            dv_slope: vec![0.0; n],
+            dp: vec![0.0; n + 1],
+            volume: vec![0.0; n + 1],
+        }
+    }
+}
+
+/// Energy of the integrated system at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct EnergyParts {
+    /// sum m v^2 / 2 over the integrated shells, J
+    pub kinetic: f64,
+    /// sum U(u) - U(u^0) over the integrated shells, J
+    pub shell: f64,
+    /// gas energy of the enclosed tubes, J
+    pub gas: f64,
+}
+
+impl EnergyParts {
+    /// kinetic + shell + gas
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.shell + self.gas
+    }
+}
+
+impl Model {
+    /// Build from a validated scenario.
+    pub fn new(sc: &Scenario) -> Self {
+        let n = sc.shells.len();
+        let layout = Layout::new(n, sc.direction, &sc.excitation, sc.outlet);
+        let landscapes: Vec<Arc<Landscape>> =
+            sc.shells.iter().map(|s| s.landscape.clone()).collect();
+        let u0: Vec<f64> = landscapes
+            .iter()
+            .map(|l| match sc.direction {
+                Direction::Forward => l.stable_states().0,
+                Direction::Backward => l.stable_states().1,
+            })
+            .collect();
+        let dv0 = landscapes
+            .iter()
+            .zip(&u0)
+            .map(|(l, &u)| l.swept_volume(u))
+            .collect();
+        let energy0 = landscapes.iter().zip(&u0).map(|(l, &u)| l.energy(u)).collect();
+        Model {
+            layout,
+            mass: sc.shells.iter().map(|s| s.mass).collect(),
+            damping: sc.shells.iter().map(|s| s.damping).collect(),
+            landscapes,
+            u0,
+            dv0,
+            energy0,
+            area: sc.tubes.area(),
+            v0: sc.tubes.volume(),
+            p_atm: sc.tubes.p_atm,
+            coupling: sc.coupling,
+            direction: sc.direction,
+            excitation: sc.excitation,
+        }
+    }
+
+    /// Number of shells.
+    pub fn n(&self) -> usize {
+        self.layout.n
+    }
+
+    /// Dimension of the ODE state (including quadratures).
+    pub fn dim(&self) -> usize {
+        2 * self.layout.n_free() + N_QUAD
+    }
+
+    /// Displacement and velocity of the prescribed shell at `t`.
+    #[inline]
+    pub fn prescribed_motion(&self, s: usize, t: f64) -> (f64, f64) {
+        match self.excitation {
+            Excitation::Tanh { f, t0 } => {
+                let l = &self.landscapes[s];
+                let (ua, _) = l.stable_states();
+                let h = l.half_travel();
+                let th = (f * (t - t0)).tanh();
+                let dth = f * (1.0 - th * th);
+                match self.direction {
+                    Direction::Forward => (ua + h * (1.0 + th), h * dth),
+                    Direction::Backward => (ua + h * (1.0 - th), -h * dth),
+                }
+            }
+            _ => (self.u0[s], 0.0),
+        }
+    }
+
+    /// Fill `sc` (all shells' u, v, U', dV, dV' and all tube pressures) from
+    /// the state `y` at time `t`, with inlet pressure `dp_in`. Returns the
+    /// index of a collapsed tube, if any.
+    #[inline]
+    pub fn evaluate(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
+        let nf = self.layout.n_free();
+        for (k, &s) in self.layout.free.iter().enumerate() {
+            sc.u[s] = y[k];
+            sc.v[s] = y[nf + k];
+        }
+        if let Some(p) = self.layout.prescribed {
+            let (u, v) = self.prescribed_motion(p, t);
+            sc.u[p] = u;
+            sc.v[p] = v;
+        }
+        for s in 0..self.layout.n {
+            let fv = self.landscapes[s].force_volume(sc.u[s]);
+            sc.force[s] = fv.force;
+            sc.dv[s] = fv.dv - self.dv0[s];
+            sc.dv_slope[s] = fv.dv_slope;
+        }
+        let n = self.layout.n;
+        let mut collapsed = None;
+        for (tube, kind) in self.layout.tubes.iter().enumerate() {
+            sc.dp[tube] = match kind {
+                TubeKind::Enclosed => {
+                    let right = if tube < n { sc.dv[tube] } else { 0.0 };
+                    let left = if tube >= 1 { sc.dv[tube - 1] } else { 0.0 };
+                    let v = self.v0 + right - left;
+                    sc.volume[tube] = v;
+                    if v <= 0.0 {
+                        collapsed = Some(tube);
+                    }
+                    gas::gauge_pressure(self.p_atm, self.v0, v)
+                }
+                TubeKind::Vented | TubeKind::Unused => 0.0,
+                TubeKind::Driven => dp_in,
+            };
+        }
+        collapsed
+    }
+
+    /// Force factor `c_s` of the coupling.
+    #[inline]
+    pub fn coupling_factor(&self, sc: &Scratch, s: usize) -> f64 {
+        match self.coupling {
+            Coupling::Paper => self.area,
+            Coupling::Work => sc.dv_slope[s],
+        }
+    }
+
+    /// Energy of the integrated system (after [`Model::evaluate`]).
+    pub fn energy(&self, sc: &Scratch) -> EnergyParts {
+        let mut e = EnergyParts::default();
+        for &s in &self.layout.free {
+            e.kinetic += 0.5 * self.mass[s] * sc.v[s] * sc.v[s];
+            e.shell += self.landscapes[s].energy(sc.u[s]) - self.energy0[s];
+        }
+        for (tube, kind) in self.layout.tubes.iter().enumerate() {
+            if *kind == TubeKind::Enclosed {
+                e.gas += gas::energy(self.p_atm, self.v0, sc.volume[tube]);
+            }
+        }
+        e
+    }
+
+    /// Power delivered by the drive (after [`Model::evaluate`]).
+    #[inline]
+    pub fn drive_power(&self, sc: &Scratch) -> f64 {
+        let n = self.layout.n;
+        match (self.excitation, self.layout.prescribed) {
+            (Excitation::Tanh { .. }, Some(p)) => {
+                // the prescribed shell compresses its enclosed neighbour tube
+                match self.direction {
+                    // tube p+1 = V0 + dV(u_{p+1}) - dV(u_p): dE/dt = dp dV' u_p'
+                    Direction::Forward if p < n && self.layout.tubes[p + 1] == TubeKind::Enclosed => {
+                        sc.dp[p + 1] * sc.dv_slope[p] * sc.v[p]
+                    }
+                    // tube p = V0 + dV(u_p) - dV(u_{p-1}): dE/dt = -dp dV' u_p'
+                    Direction::Backward if self.layout.tubes[p] == TubeKind::Enclosed => {
+                        -sc.dp[p] * sc.dv_slope[p] * sc.v[p]
+                    }
+                    _ => 0.0,
+                }
+            }
+            (Excitation::Pressure { .. }, _) => match self.direction {
+                Direction::Forward => sc.dp[0] * sc.dv_slope[0] * sc.v[0],
+                Direction::Backward => -sc.dp[n] * sc.dv_slope[n - 1] * sc.v[n - 1],
+            },
+            _ => 0.0,
+        }
+    }
+}
+
+/// The right-hand side: [`Model`] plus scratch space and the current inlet
+/// pressure (constant within an integration segment).
+#[derive(Debug, Clone)]
+pub struct ChainSystem {
+    /// the model
+    pub model: Arc<Model>,
+    /// scratch
+    pub scratch: Scratch,
+    /// inlet gauge pressure in this segment, Pa
+    pub dp_in: f64,
+    /// first collapse seen: (tube, t)
+    pub collapsed: Option<(usize, f64)>,
+    /// whether to fill the energy quadratures
+    pub quadratures: bool,
+}
+
+impl ChainSystem {
+    /// System for a model.
+    pub fn new(model: Arc<Model>) -> Self {
+        let n = model.n();
+        ChainSystem {
+            model,
+            scratch: Scratch::new(n),
+            dp_in: 0.0,
+            collapsed: None,
+            quadratures: true,
+        }
+    }
+}
+
+impl ode::OdeSystem for ChainSystem {
+    fn dim(&self) -> usize {
+        self.model.dim()
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let m = &*self.model;
+        let sc = &mut self.scratch;
+        if let Some(tube) = m.evaluate(t, y, self.dp_in, sc) {
+            if self.collapsed.is_none() {
+                self.collapsed = Some((tube, t));
+            }
+            dydt.iter_mut().for_each(|d| *d = f64::NAN);
+            return;
+        }
+        let nf = m.layout.n_free();
+        let (du, rest) = dydt.split_at_mut(nf);
+        let (dv, quad) = rest.split_at_mut(nf);
+        let mut diss = 0.0;
+        let mut nc = 0.0;
+        for (k, &s) in m.layout.free.iter().enumerate() {
+            let v = sc.v[s];
+            let dpd = sc.dp[s] - sc.dp[s + 1];
+            let c = m.coupling_factor(sc, s);
+            du[k] = v;
+            dv[k] = (c * dpd - m.damping[s] * v - sc.force[s]) / m.mass[s];
+            diss += m.damping[s] * v * v;
+            nc += v * (c - sc.dv_slope[s]) * dpd;
+        }
+        if self.quadratures {
+            quad[0] = diss;
+            quad[1] = m.drive_power(sc);
+            quad[2] = nc;
+        } else {
+            quad.iter_mut().for_each(|q| *q = 0.0);
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! Typed parameters of an array simulation, one struct per concern, SI units.
+
+use landscape::Landscape;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Atmospheric pressure, Pa.
+pub const P_ATM: f64 = 101_325.0;
+
+/// How tube pressures act on a shell (spec section 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coupling {
+    /// `F_j = A (dp_{j-1} - dp_j)`, `A = pi R^2`: the published model.
+    /// Not derivable from a potential unless `dV'(u) = A`.
+    #[default]
+    Paper,
+    /// `F_j = dV'(u_j) (dp_{j-1} - dp_j)`: work-conjugate, conserves energy.
+    Work,
+}
+
+/// Far end of the array.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outlet {
+    /// kept at atmospheric pressure (dp = 0)
+    #[default]
+    Vented,
+    /// closed: the end tube obeys Boyle's law
+    Sealed,
+}
+
+/// Which end the wave is launched from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// from the left (shell 1): shells start at `u_a` and switch to `u_b`
+    #[default]
+    Forward,
+    /// from the right (shell N): shells start at `u_b` and switch to `u_a`
+    Backward,
+}
+
+/// What drives the array.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Excitation {
+    /// Prescribed displacement of the first (forward) or last (backward)
+    /// shell: `u(t) = u_a + H [1 +- tanh(f (t - t0))]`.
+    Tanh {
+        /// steepness f, 1/s
+        f: f64,
+        /// centre time t0, s
+        t0: f64,
+    },
+    /// Rectangular gauge-pressure pulse in the inlet tube.
+    Pressure {
+        /// amplitude, Pa
+        dp: f64,
+        /// start, s
+        start: f64,
+        /// duration, s
+        duration: f64,
+    },
+    /// No drive (initial conditions only; both ends behave as the outlet).
+    None,
+}
+
+/// One shell of the array.
+#[derive(Debug, Clone)]
+pub struct Shell {
+    /// its landscape
+    pub landscape: Arc<Landscape>,
+    /// mass, kg
+    pub mass: f64,
+    /// viscous damping beta, kg/s
+    pub damping: f64,
+}
+
+/// Geometry and gas of the array.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Tubes {
+    /// inner radius R of the tube, m
+    pub radius: f64,
+    /// length L_t of each tube segment, m
+    pub length: f64,
+    /// atmospheric pressure, Pa
+    pub p_atm: f64,
+    /// shell-to-shell pitch used to convert shells/s into m/s, m
+    /// (default: L_t)
+    pub pitch: f64,
+}
+
+impl Tubes {
+    /// Cross-section A = pi R^2.
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * self.radius * self.radius
+    }
+    /// Volume of one segment V0 = A L_t.
+    pub fn volume(&self) -> f64 {
+        self.area() * self.length
+    }
+}
+
+/// Integration settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Solver {
+    /// end time, s
+    pub t_end: f64,
+    /// relative tolerance
+    pub rtol: f64,
+    /// absolute tolerance (m and m/s alike)
+    pub atol: f64,
+    /// spacing of the uniform output grid, s (None: no time series)
+    pub dt_out: Option<f64>,
+    /// track the energy budget at every step
+    pub energy: bool,
+    /// step limit
+    pub max_steps: usize,
+}
+
+impl Default for Solver {
+    fn default() -> Self {
+        Solver {
+            t_end: 1.0,
+            rtol: 1e-9,
+            atol: 1e-12,
+            dt_out: None,
+            energy: true,
+            max_steps: 50_000_000,
+        }
+    }
+}
+
+/// Optional initial state (tests, studies): displacements and velocities of
+/// every shell; the prescribed shell's entries are ignored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InitialState {
+    /// u_j(0), m
+    pub u: Vec<f64>,
+    /// u_j'(0), m/s
+    pub v: Vec<f64>,
+}
+
+/// Everything that defines one array simulation.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// the shells, j = 1..N in order
+    pub shells: Vec<Shell>,
+    /// tubes and gas
+    pub tubes: Tubes,
+    /// coupling law
+    pub coupling: Coupling,
+    /// far end
+    pub outlet: Outlet,
+    /// launch end
+    pub direction: Direction,
+    /// drive
+    pub excitation: Excitation,
+    /// integration
+    pub solver: Solver,
+    /// state at t = 0 if not the rest state
+    pub initial: Option<InitialState>,
+}

@@ -1,0 +1,181 @@
+//! `shellwave chain`: simulate one array scenario.
+
+use crate::figures;
+use crate::output;
+use crate::scenario::{Overrides, ScenarioFile, DEFAULT};
+use anyhow::{Context, Result};
+use chain::{ChainResult, Direction, Excitation};
+use std::path::PathBuf;
+
+/// Arguments of `shellwave chain`.
+#[derive(Debug, clap::Args)]
+pub struct ChainArgs {
+    /// scenario file, or the name of a built-in scenario (default: n10-forward)
+    #[arg(long, short = 's')]
+    pub scenario: Option<String>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    /// print one JSON object on stdout instead of the summary
+    #[arg(long)]
+    pub json: bool,
+    /// write CSVs (arrivals, energy, time series) and plots into this folder
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// do not track the energy budget (slightly faster)
+    #[arg(long)]
+    pub no_energy: bool,
+    /// list the built-in scenarios and exit
+    #[arg(long)]
+    pub list: bool,
+}
+
+/// The JSON printed by `--json`: the result without its long histories.
+#[derive(serde::Serialize)]
+struct JsonOut<'a> {
+    scenario: &'a str,
+    description: Option<&'a str>,
+    switched: usize,
+    arrived_in_order: usize,
+    stopped_after: Option<usize>,
+    arrival_times_s: &'a [Option<f64>],
+    velocity_shells_per_s: &'a [Option<f64>],
+    velocity_m_per_s: &'a [Option<f64>],
+    final_u_m: &'a [f64],
+    rhs_evaluations: usize,
+    accepted_steps: usize,
+    rejected_steps: usize,
+    wall_s: f64,
+    energy: &'a chain::result::EnergySummary,
+    landscapes: &'a [String],
+    stand_in: bool,
+    direction: Direction,
+    coupling: chain::Coupling,
+    excitation: Excitation,
+    max_outside_table_m: f64,
+    warnings: &'a [String],
+}
+
+/// Run the command.
+pub fn run(args: ChainArgs) -> Result<()> {
+    if args.list {
+        for (name, text) in crate::scenario::BUILTIN {
+            let f = ScenarioFile::parse(text, name)?;
+            println!("{name:24} {}", f.description.unwrap_or_default());
+        }
+        return Ok(());
+    }
+    let name = args.scenario.as_deref().unwrap_or(DEFAULT);
+    let mut file = ScenarioFile::load(name)?;
+    file.apply(&args.overrides)?;
+    let mut sc = file.build()?;
+    sc.solver.energy = !args.no_energy;
+    if args.out.is_some() && sc.solver.dt_out.is_none() {
+        sc.solver.dt_out = Some(sc.solver.t_end / 2000.0);
+    }
+    let r = chain::simulate(&sc).with_context(|| format!("scenario {}", file.origin))?;
+
+    if let Some(dir) = &args.out {
+        write_out(&r, dir, name)?;
+    }
+    if args.json {
+        let j = JsonOut {
+            scenario: &file.origin,
+            description: file.description.as_deref(),
+            switched: r.switched,
+            arrived_in_order: r.arrived_in_order,
+            stopped_after: r.stopped_after,
+            arrival_times_s: &r.arrival_times_s,
+            velocity_shells_per_s: &r.velocity_shells_per_s,
+            velocity_m_per_s: &r.velocity_m_per_s,
+            final_u_m: &r.final_u_m,
+            rhs_evaluations: r.stats.rhs_evaluations,
+            accepted_steps: r.stats.accepted_steps,
+            rejected_steps: r.stats.rejected_steps,
+            wall_s: r.stats.wall_s,
+            energy: &r.energy,
+            landscapes: &r.landscapes,
+            stand_in: r.stand_in,
+            direction: r.direction,
+            coupling: r.coupling,
+            excitation: r.excitation,
+            max_outside_table_m: r.max_outside_table_m,
+            warnings: &r.warnings,
+        };
+        println!("{}", serde_json::to_string(&j)?);
+    } else {
+        print_summary(&file, &r);
+        if let Some(dir) = &args.out {
+            println!("results written to {}", dir.display());
+        }
+    }
+    Ok(())
+}
+
+fn write_out(r: &ChainResult, dir: &std::path::Path, name: &str) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    output::write_arrivals(r, &dir.join("arrivals.csv"))?;
+    output::write_energy(r, &dir.join("energy.csv"))?;
+    output::write_series(r, &dir.join("series.csv"))?;
+    output::write_json(r, &dir.join("result.json"))?;
+    let note = figures::stand_in_note(r);
+    if let Some(w) = figures::chain::waterfall(r, &format!("{name}: u_j(t)/H{note}"), &[]) {
+        plot::render_waterfall(&w, &dir.join("waterfall"))?;
+    }
+    let fig = figures::chain::velocity(&[(name.to_string(), r)], &format!("{name}: wave velocity{note}"));
+    plot::render(&fig, &dir.join("velocity"))?;
+    Ok(())
+}
+
+fn fmt_opt(x: Option<f64>, scale: f64, prec: usize) -> String {
+    x.map(|v| format!("{:.*}", prec, v * scale))
+        .unwrap_or_else(|| "-".into())
+}
+
+fn print_summary(file: &ScenarioFile, r: &ChainResult) {
+    println!(
+        "shellwave chain — {}",
+        file.description.as_deref().unwrap_or(&file.origin)
+    );
+    println!(
+        "  {} shells, {:?} wave, {:?} coupling, landscape {}",
+        r.n,
+        r.direction,
+        r.coupling,
+        r.landscapes.join(", ")
+    );
+    for w in &r.warnings {
+        println!("  note: {w}");
+    }
+    println!(
+        "  switched: {} of {}   reached in order: {}",
+        r.switched, r.n, r.arrived_in_order
+    );
+    println!("  shell   arrival (ms)   velocity to next (shells/s)   (m/s)");
+    for j in 0..r.n {
+        println!(
+            "  {:5}   {:>12}   {:>27}   {:>6}",
+            j + 1,
+            fmt_opt(r.arrival_times_s[j], 1e3, 3),
+            fmt_opt(r.velocity_shells_per_s.get(j).copied().flatten(), 1.0, 2),
+            fmt_opt(r.velocity_m_per_s.get(j).copied().flatten(), 1.0, 3),
+        );
+    }
+    let e = &r.energy;
+    if e.tracked {
+        println!(
+            "  energy: input {:.4} mJ, dissipated {:.4} mJ, coupling non-conservative {:.4} mJ, final {:.4} mJ, balance error {:.2e}",
+            e.input_j * 1e3,
+            e.dissipated_j * 1e3,
+            e.nonconservative_j * 1e3,
+            e.final_j * 1e3,
+            e.balance_error
+        );
+    }
+    println!(
+        "  DOP853: {} RHS calls, {} accepted and {} rejected steps, {:.3} ms",
+        r.stats.rhs_evaluations,
+        r.stats.accepted_steps,
+        r.stats.rejected_steps,
+        r.stats.wall_s * 1e3
+    );
+}

@@ -1,0 +1,41 @@
+//! `shellwave figure NAME --out DIR`.
+
+use crate::figures::{self, FIGURES};
+use anyhow::Result;
+use std::path::PathBuf;
+
+/// Arguments of `shellwave figure`.
+#[derive(Debug, clap::Args)]
+pub struct FigureArgs {
+    /// figure name (see --list), or "all"
+    pub name: Option<String>,
+    /// output folder
+    #[arg(long, default_value = "out/figures")]
+    pub out: PathBuf,
+    /// list the figures
+    #[arg(long)]
+    pub list: bool,
+}
+
+/// Run the command.
+pub fn run(args: FigureArgs) -> Result<()> {
+    if args.list || args.name.is_none() {
+        for (name, what) in FIGURES {
+            println!("{name:8} {what}");
+        }
+        return Ok(());
+    }
+    let name = args.name.unwrap_or_default();
+    let names: Vec<&str> = if name == "all" {
+        FIGURES.iter().map(|f| f.0).collect()
+    } else {
+        vec![name.as_str()]
+    };
+    for n in names {
+        let files = figures::make(n, &args.out)?;
+        for f in files {
+            println!("{}", f.display());
+        }
+    }
+    Ok(())
+}

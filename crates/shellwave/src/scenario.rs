@@ -1,0 +1,524 @@
+//! Scenario files (TOML) and command-line overrides, filling the typed
+//! [`chain::Scenario`].
+//!
+//! Quantities are written as numbers (SI) or strings with units
+//! (`lt = "28 mm"`, `dp = "10 psi"`). The file format:
+//!
+//! ```toml
+//! description = "..."
+//! [array]   # n, mass, beta, lt, r, pitch, p_atm, landscape, interp, coupling, outlet
+//! [drive]   # excite = "tanh"|"pressure"|"none", f, t0, dp, pulse_start, pulse, from
+//! [solver]  # t_end, rtol, atol, dt_out, max_steps
+//! [[shell]] # position (1-based), landscape, mass, beta, polarity = "face"|"forward"|"backward"
+//! ```
+//! Built-in scenarios (the `scenarios/` folder, embedded in the binary) are
+//! named by file stem; `n10-forward` is the default.
+
+use anyhow::{anyhow, bail, Context, Result};
+use chain::{Coupling, Direction, Excitation, Outlet, Scenario, Shell, Solver, Tubes};
+use landscape::{Interpolation, Landscape, Polarity};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use units::Dimension;
+
+/// The scenario files shipped with shellwave: (stem, contents).
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("n10-forward", include_str!("../../../scenarios/n10-forward.toml")),
+    ("n10-backward", include_str!("../../../scenarios/n10-backward.toml")),
+    ("n12-forward", include_str!("../../../scenarios/n12-forward.toml")),
+    ("n10-lt22", include_str!("../../../scenarios/n10-lt22.toml")),
+    ("n10-172kpa", include_str!("../../../scenarios/n10-172kpa.toml")),
+    ("p10psi-forward", include_str!("../../../scenarios/p10psi-forward.toml")),
+    ("p10psi-backward", include_str!("../../../scenarios/p10psi-backward.toml")),
+    ("p15psi-forward", include_str!("../../../scenarios/p15psi-forward.toml")),
+    ("p15psi-backward", include_str!("../../../scenarios/p15psi-backward.toml")),
+    ("p20psi-forward", include_str!("../../../scenarios/p20psi-forward.toml")),
+    ("p20psi-backward", include_str!("../../../scenarios/p20psi-backward.toml")),
+    ("p25psi-forward", include_str!("../../../scenarios/p25psi-forward.toml")),
+    ("p25psi-backward", include_str!("../../../scenarios/p25psi-backward.toml")),
+    ("tunable-12p1-forward", include_str!("../../../scenarios/tunable-12p1-forward.toml")),
+    ("tunable-12p1-backward", include_str!("../../../scenarios/tunable-12p1-backward.toml")),
+];
+
+/// The scenario `shellwave chain` runs with no arguments.
+pub const DEFAULT: &str = "n10-forward";
+
+/// A number (SI) or a string with a unit.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum Quantity {
+    /// SI value
+    Number(f64),
+    /// text with unit
+    Text(String),
+}
+
+impl Quantity {
+    fn si(&self, field: &str, dim: Dimension) -> Result<f64> {
+        match self {
+            Quantity::Number(x) if x.is_finite() => Ok(*x),
+            Quantity::Number(x) => bail!("{field}: {x} is not a finite number"),
+            Quantity::Text(s) => units::parse(s, dim).with_context(|| format!("{field}")),
+        }
+    }
+}
+
+/// `[array]`
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArraySection {
+    pub n: Option<usize>,
+    pub mass: Option<Quantity>,
+    pub beta: Option<Quantity>,
+    pub lt: Option<Quantity>,
+    pub r: Option<Quantity>,
+    pub pitch: Option<Quantity>,
+    pub p_atm: Option<Quantity>,
+    pub landscape: Option<String>,
+    pub interp: Option<String>,
+    pub coupling: Option<String>,
+    pub outlet: Option<String>,
+}
+
+/// `[drive]`
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveSection {
+    pub excite: Option<String>,
+    pub f: Option<Quantity>,
+    pub t0: Option<Quantity>,
+    pub dp: Option<Quantity>,
+    pub pulse_start: Option<Quantity>,
+    pub pulse: Option<Quantity>,
+    pub from: Option<String>,
+}
+
+/// `[solver]`
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSection {
+    pub t_end: Option<Quantity>,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub dt_out: Option<Quantity>,
+    pub max_steps: Option<usize>,
+}
+
+/// `[[shell]]`: a shell that differs from the rest.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShellSection {
+    pub position: usize,
+    pub landscape: Option<String>,
+    pub mass: Option<Quantity>,
+    pub beta: Option<Quantity>,
+    pub polarity: Option<String>,
+}
+
+/// A whole scenario file.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    pub description: Option<String>,
+    #[serde(default)]
+    pub array: ArraySection,
+    #[serde(default)]
+    pub drive: DriveSection,
+    #[serde(default)]
+    pub solver: SolverSection,
+    #[serde(default)]
+    pub shell: Vec<ShellSection>,
+    /// where relative landscape paths are resolved (not in the file)
+    #[serde(skip)]
+    pub base_dir: Option<PathBuf>,
+    /// the file or built-in it came from (not in the file)
+    #[serde(skip)]
+    pub origin: String,
+}
+
+impl ScenarioFile {
+    /// Parse TOML text; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Self> {
+        let mut f: ScenarioFile =
+            toml::from_str(text).with_context(|| format!("scenario {origin}"))?;
+        f.origin = origin.to_string();
+        Ok(f)
+    }
+
+    /// A path to a file, or the stem of a built-in scenario.
+    pub fn load(name_or_path: &str) -> Result<Self> {
+        let p = Path::new(name_or_path);
+        if p.exists() {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read scenario file {}", p.display()))?;
+            let mut f = Self::parse(&text, &p.display().to_string())?;
+            f.base_dir = p.parent().map(Path::to_path_buf);
+            return Ok(f);
+        }
+        let stem = name_or_path.trim_end_matches(".toml");
+        let stem = stem.rsplit('/').next().unwrap_or(stem);
+        match BUILTIN.iter().find(|b| b.0 == stem) {
+            Some((s, text)) => Self::parse(text, &format!("built-in scenario '{s}'")),
+            None => bail!(
+                "no scenario file '{name_or_path}' and no built-in scenario of that name (built-ins: {})",
+                BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+            ),
+        }
+    }
+}
+
+/// Command-line overrides (strings as typed; parsed with units here).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct Overrides {
+    /// number of shells N
+    #[arg(long)]
+    pub n: Option<usize>,
+    /// shell mass, e.g. 30g
+    #[arg(long)]
+    pub m: Option<String>,
+    /// damping beta, e.g. 2.5kg/s
+    #[arg(long)]
+    pub beta: Option<String>,
+    /// tube segment length L_t, e.g. 28mm
+    #[arg(long)]
+    pub lt: Option<String>,
+    /// tube radius R, e.g. 25.4mm
+    #[arg(long)]
+    pub r: Option<String>,
+    /// shell-to-shell pitch for m/s (default: L_t)
+    #[arg(long)]
+    pub pitch: Option<String>,
+    /// landscape: builtin:NAME | file:PATH.csv | quartic:ks=..,h=..,a=.. | biased:...
+    #[arg(long)]
+    pub landscape: Option<String>,
+    /// table interpolation: spline | linear-force (the published model)
+    #[arg(long)]
+    pub interp: Option<String>,
+    /// drive: tanh | pressure | none
+    #[arg(long)]
+    pub excite: Option<String>,
+    /// tanh steepness f, e.g. 43.4 (1/s)
+    #[arg(long)]
+    pub f: Option<String>,
+    /// tanh centre time t0, e.g. 0.136s
+    #[arg(long)]
+    pub t0: Option<String>,
+    /// pressure pulse amplitude, e.g. 10psi or 69kPa
+    #[arg(long)]
+    pub dp: Option<String>,
+    /// pressure pulse duration, e.g. 100ms
+    #[arg(long)]
+    pub pulse: Option<String>,
+    /// pressure pulse start, e.g. 0s
+    #[arg(long)]
+    pub pulse_start: Option<String>,
+    /// launch end: left | right
+    #[arg(long)]
+    pub from: Option<String>,
+    /// coupling: paper | work
+    #[arg(long)]
+    pub coupling: Option<String>,
+    /// far end: vented | sealed
+    #[arg(long)]
+    pub outlet: Option<String>,
+    /// end time, e.g. 1s
+    #[arg(long)]
+    pub t_end: Option<String>,
+    /// relative tolerance
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// absolute tolerance
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// time-series spacing, e.g. 0.5ms
+    #[arg(long)]
+    pub dt_out: Option<String>,
+    /// place a (charged) tunable shell: POSITION[:forward|backward|face][:LANDSCAPE]
+    #[arg(long = "tunable")]
+    pub tunable: Vec<String>,
+}
+
+fn text(q: &Option<String>) -> Option<Quantity> {
+    q.as_ref().map(|s| Quantity::Text(s.clone()))
+}
+
+impl ScenarioFile {
+    /// Apply command-line overrides.
+    pub fn apply(&mut self, o: &Overrides) -> Result<()> {
+        let a = &mut self.array;
+        if o.n.is_some() {
+            a.n = o.n;
+        }
+        macro_rules! set {
+            ($dst:expr, $src:expr) => {
+                if let Some(v) = text(&$src) {
+                    $dst = Some(v);
+                }
+            };
+        }
+        set!(a.mass, o.m);
+        set!(a.beta, o.beta);
+        set!(a.lt, o.lt);
+        set!(a.r, o.r);
+        set!(a.pitch, o.pitch);
+        if o.landscape.is_some() {
+            a.landscape = o.landscape.clone();
+            // a user landscape on the command line resolves from the cwd
+            self.base_dir = None;
+        }
+        if o.interp.is_some() {
+            a.interp = o.interp.clone();
+        }
+        if o.coupling.is_some() {
+            a.coupling = o.coupling.clone();
+        }
+        if o.outlet.is_some() {
+            a.outlet = o.outlet.clone();
+        }
+        let d = &mut self.drive;
+        if o.excite.is_some() {
+            d.excite = o.excite.clone();
+        }
+        set!(d.f, o.f);
+        set!(d.t0, o.t0);
+        set!(d.dp, o.dp);
+        set!(d.pulse, o.pulse);
+        set!(d.pulse_start, o.pulse_start);
+        if o.from.is_some() {
+            d.from = o.from.clone();
+        }
+        let s = &mut self.solver;
+        set!(s.t_end, o.t_end);
+        set!(s.dt_out, o.dt_out);
+        if o.rtol.is_some() {
+            s.rtol = o.rtol;
+        }
+        if o.atol.is_some() {
+            s.atol = o.atol;
+        }
+        for t in &o.tunable {
+            let mut parts = t.splitn(3, ':');
+            let pos: usize = parts
+                .next()
+                .unwrap_or("")
+                .trim()
+                .parse()
+                .map_err(|_| anyhow!("--tunable '{t}': expected POSITION[:POLARITY][:LANDSCAPE]"))?;
+            let polarity = parts.next().map(str::to_string);
+            let landscape = Some(
+                parts
+                    .next()
+                    .map(str::to_string)
+                    .unwrap_or_else(|| "builtin:tunable".to_string()),
+            );
+            self.shell.push(ShellSection {
+                position: pos,
+                landscape,
+                mass: None,
+                beta: None,
+                polarity: polarity.or(Some("face".into())),
+            });
+        }
+        Ok(())
+    }
+
+    /// Build the typed scenario (every default documented here).
+    pub fn build(&self) -> Result<Scenario> {
+        let a = &self.array;
+        let at = |field: &str| format!("{} [array] {field}", self.origin);
+        let q = |v: &Option<Quantity>, field: String, dim, default: f64| -> Result<f64> {
+            match v {
+                Some(v) => v.si(&field, dim),
+                None => Ok(default),
+            }
+        };
+        let n = a.n.unwrap_or(10);
+        if n == 0 {
+            bail!("{}: n = 0: the array needs at least one shell", at("n"));
+        }
+        let interp = match a.interp.as_deref() {
+            None | Some("spline") => Interpolation::Spline,
+            Some("linear-force") | Some("linear") => Interpolation::LinearForce,
+            Some(other) => bail!("{}: '{other}' is not spline | linear-force", at("interp")),
+        };
+        let spec = a.landscape.as_deref().unwrap_or("builtin:default");
+        let base = self.base_dir.as_deref();
+        let land = Arc::new(
+            Landscape::from_spec(spec, base, interp).with_context(|| at("landscape"))?,
+        );
+        let mass = match &a.mass {
+            Some(v) => v.si(&at("mass"), Dimension::Mass)?,
+            None => land.mass.unwrap_or(0.03),
+        };
+        let beta = q(&a.beta, at("beta"), Dimension::Damping, 2.5)?;
+        let lt = q(&a.lt, at("lt"), Dimension::Length, 0.028)?;
+        let r = q(&a.r, at("r"), Dimension::Length, 0.0254)?;
+        let pitch = q(&a.pitch, at("pitch"), Dimension::Length, lt)?;
+        let p_atm = q(&a.p_atm, at("p_atm"), Dimension::Pressure, chain::P_ATM)?;
+        let coupling = match a.coupling.as_deref() {
+            None | Some("paper") => Coupling::Paper,
+            Some("work") => Coupling::Work,
+            Some(o) => bail!("{}: '{o}' is not paper | work", at("coupling")),
+        };
+        let outlet = match a.outlet.as_deref() {
+            None | Some("vented") => Outlet::Vented,
+            Some("sealed") => Outlet::Sealed,
+            Some(o) => bail!("{}: '{o}' is not vented | sealed", at("outlet")),
+        };
+        let d = &self.drive;
+        let dt = |field: &str| format!("{} [drive] {field}", self.origin);
+        let direction = match d.from.as_deref() {
+            None | Some("left") | Some("forward") => Direction::Forward,
+            Some("right") | Some("backward") => Direction::Backward,
+            Some(o) => bail!("{}: '{o}' is not left | right", dt("from")),
+        };
+        let excitation = match d.excite.as_deref() {
+            None | Some("tanh") => Excitation::Tanh {
+                f: q(&d.f, dt("f"), Dimension::Frequency, 43.4)?,
+                t0: q(&d.t0, dt("t0"), Dimension::Time, 0.136)?,
+            },
+            Some("pressure") => Excitation::Pressure {
+                dp: q(&d.dp, dt("dp"), Dimension::Pressure, units::parse("10 psi", Dimension::Pressure)?)?,
+                start: q(&d.pulse_start, dt("pulse_start"), Dimension::Time, 0.0)?,
+                duration: q(&d.pulse, dt("pulse"), Dimension::Time, 0.1)?,
+            },
+            Some("none") => Excitation::None,
+            Some(o) => bail!("{}: '{o}' is not tanh | pressure | none", dt("excite")),
+        };
+        let s = &self.solver;
+        let st = |field: &str| format!("{} [solver] {field}", self.origin);
+        let solver = Solver {
+            t_end: q(&s.t_end, st("t_end"), Dimension::Time, 0.6)?,
+            rtol: s.rtol.unwrap_or(1e-9),
+            atol: s.atol.unwrap_or(1e-12),
+            dt_out: match &s.dt_out {
+                Some(v) => Some(v.si(&st("dt_out"), Dimension::Time)?),
+                None => None,
+            },
+            energy: true,
+            max_steps: s.max_steps.unwrap_or(50_000_000),
+        };
+        let mut shells: Vec<Shell> = (0..n)
+            .map(|_| Shell {
+                landscape: land.clone(),
+                mass,
+                damping: beta,
+            })
+            .collect();
+        for (i, sh) in self.shell.iter().enumerate() {
+            let field = |f: &str| format!("{} [[shell]] #{} {f}", self.origin, i + 1);
+            if sh.position == 0 || sh.position > n {
+                bail!(
+                    "{}: position {} is outside the array 1..={n}",
+                    field("position"),
+                    sh.position
+                );
+            }
+            let slot = &mut shells[sh.position - 1];
+            if let Some(spec) = &sh.landscape {
+                let l = Landscape::from_spec(spec, base, interp).with_context(|| field("landscape"))?;
+                let pol = match sh.polarity.as_deref() {
+                    None => None,
+                    Some("face") => Some(match direction {
+                        Direction::Forward => Polarity::Forward,
+                        Direction::Backward => Polarity::Backward,
+                    }),
+                    Some(p) => Some(Polarity::parse(p).ok_or_else(|| {
+                        anyhow!("{}: '{p}' is not face | forward | backward", field("polarity"))
+                    })?),
+                };
+                let l = match pol {
+                    Some(p) => l.with_polarity(p).with_context(|| field("polarity"))?,
+                    None => l,
+                };
+                if sh.mass.is_none() {
+                    if let Some(m) = l.mass {
+                        slot.mass = m;
+                    }
+                }
+                slot.landscape = Arc::new(l);
+            }
+            if let Some(m) = &sh.mass {
+                slot.mass = m.si(&field("mass"), Dimension::Mass)?;
+            }
+            if let Some(b) = &sh.beta {
+                slot.damping = b.si(&field("beta"), Dimension::Damping)?;
+            }
+        }
+        let sc = Scenario {
+            shells,
+            tubes: Tubes {
+                radius: r,
+                length: lt,
+                p_atm,
+                pitch,
+            },
+            coupling,
+            outlet,
+            direction,
+            excitation,
+            solver,
+            initial: None,
+        };
+        chain::validate(&sc).with_context(|| format!("scenario {}", self.origin))?;
+        Ok(sc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn every_builtin_scenario_builds() {
+        for (name, _) in BUILTIN {
+            let f = ScenarioFile::load(name).unwrap();
+            let sc = f.build().unwrap();
+            assert!(!sc.shells.is_empty(), "{name}");
+        }
+    }
+
+    #[test]
+    fn overrides_win_and_units_are_read() {
+        let mut f = ScenarioFile::load(DEFAULT).unwrap();
+        f.apply(&Overrides {
+            n: Some(7),
+            lt: Some("22 mm".into()),
+            dp: Some("10psi".into()),
+            excite: Some("pressure".into()),
+            ..Default::default()
+        })
+        .unwrap();
+        let sc = f.build().unwrap();
+        assert_eq!(sc.shells.len(), 7);
+        assert!((sc.tubes.length - 0.022).abs() < 1e-15);
+        match sc.excitation {
+            Excitation::Pressure { dp, .. } => assert!((dp - 68_947.57).abs() < 0.01),
+            _ => panic!("expected pressure"),
+        }
+    }
+
+    #[test]
+    fn bad_input_names_the_field() {
+        let cases = [
+            (Overrides { n: Some(0), ..Default::default() }, "n = 0"),
+            (Overrides { lt: Some("-3 mm".into()), ..Default::default() }, "'lt'"),
+            (Overrides { m: Some("30 furlongs".into()), ..Default::default() }, "furlongs"),
+            (Overrides { beta: Some("NaN".into()), ..Default::default() }, "beta"),
+            (Overrides { landscape: Some("builtin:nope".into()), ..Default::default() }, "nope"),
+            (Overrides { landscape: Some("file:/no/such.csv".into()), ..Default::default() }, "/no/such.csv"),
+            (Overrides { from: Some("up".into()), ..Default::default() }, "from"),
+            (Overrides { tunable: vec!["99".into()], ..Default::default() }, "position 99"),
+        ];
+        for (o, needle) in cases {
+            let mut f = ScenarioFile::load(DEFAULT).unwrap();
+            let r = f.apply(&o).and_then(|_| f.build());
+            let e = format!("{:#}", r.unwrap_err());
+            assert!(e.contains(needle), "expected '{needle}' in: {e}");
+        }
+        let e = ScenarioFile::parse("[array]\nnn = 3\n", "t.toml").unwrap_err();
+        assert!(format!("{e:#}").contains("nn"), "{e:#}");
+    }
+}

@@ -1,0 +1,100 @@
+//! The command line: defaults, JSON, outputs and bad input.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn shellwave(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shellwave"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("shellwave-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn default_run_is_the_published_n10_case() {
+    let out = shellwave(&["chain", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(stdout.trim().lines().count(), 1, "exactly one JSON object");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    for key in ["switched", "arrival_times_s", "velocity_shells_per_s", "rhs_evaluations", "accepted_steps"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["input_J", "dissipated_J", "final_J", "balance_error"] {
+        assert!(v["energy"].get(key).is_some(), "missing energy.{key}");
+    }
+    assert_eq!(v["arrival_times_s"].as_array().unwrap().len(), 10);
+    assert_eq!(v["arrival_times_s"][0].as_f64().unwrap(), 0.136);
+    assert_eq!(v["stand_in"], serde_json::Value::Bool(true));
+    // the summary says it is a stand-in too
+    let out = shellwave(&["chain"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("stand-in"));
+}
+
+#[test]
+fn out_writes_csvs_and_plots() {
+    let d = tmp("out");
+    let out = shellwave(&["chain", "--n", "6", "--t-end", "0.4s", "--out", d.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["arrivals.csv", "energy.csv", "series.csv", "result.json", "waterfall.png", "waterfall.svg", "velocity.png", "velocity.svg"] {
+        let p = d.join(f);
+        assert!(p.exists() && std::fs::metadata(&p).unwrap().len() > 100, "{f}");
+    }
+    let arrivals = std::fs::read_to_string(d.join("arrivals.csv")).unwrap();
+    assert_eq!(arrivals.lines().count(), 7);
+}
+
+#[test]
+fn flags_with_units_override_the_scenario() {
+    let out = shellwave(&[
+        "chain", "--scenario", "n10-backward", "--n", "8", "--lt", "22mm", "--m", "25 g",
+        "--beta", "1kg/s", "--landscape", "quartic:ks=250N/m,h=15mm,a=1.1e-3m2",
+        "--excite", "pressure", "--dp", "10psi", "--pulse", "100ms", "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["arrival_times_s"].as_array().unwrap().len(), 8);
+    assert_eq!(v["stand_in"], serde_json::Value::Bool(false));
+}
+
+#[test]
+fn bad_input_fails_cleanly_naming_the_problem() {
+    let d = tmp("bad");
+    let nan_csv = d.join("nan.csv");
+    std::fs::write(&nan_csv, "u_pole_m,U_J,dV_m3\n0,0,0\n0.001,NaN,0\n0.002,0,0\n0.003,0,0\n0.004,0,0\n0.005,0,0\n0.006,0,0\n0.007,0,0\n").unwrap();
+    let dec_csv = d.join("dec.csv");
+    std::fs::write(&dec_csv, "u_pole_m,U_J,dV_m3\n0,0,0\n0.002,0,0\n0.001,0,0\n0.003,0,0\n0.004,0,0\n0.005,0,0\n0.006,0,0\n0.007,0,0\n").unwrap();
+    let nan_spec = format!("file:{}", nan_csv.display());
+    let dec_spec = format!("file:{}", dec_csv.display());
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["chain", "--n", "0"], "n = 0"),
+        (vec!["chain", "--lt", "-28mm"], "'lt'"),
+        (vec!["chain", "--m", "-30g"], "'m (shell 1)'"),
+        (vec!["chain", "--r", "25.4 furlongs"], "furlongs"),
+        (vec!["chain", "--dp", "10 psx", "--excite", "pressure"], "psx"),
+        (vec!["chain", "--landscape", nan_spec.as_str()], "line 3"),
+        (vec!["chain", "--landscape", dec_spec.as_str()], "strictly increasing"),
+        (vec!["chain", "--landscape", "file:/no/such/file.csv"], "/no/such/file.csv"),
+        (vec!["chain", "--landscape", "builtin:nonesuch"], "nonesuch"),
+        (vec!["chain", "--scenario", "/no/such/scenario.toml"], "no/such/scenario.toml"),
+        (vec!["chain", "--excite", "laser"], "laser"),
+        (vec!["chain", "--t-end", "NaN"], "t_end"),
+        (vec!["figure", "fig99", "--out", "/tmp"], "fig99"),
+    ];
+    for (args, needle) in cases {
+        let out = shellwave(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} should fail");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+        assert!(err.contains(needle), "{args:?}: expected '{needle}' in: {err}");
+    }
+}
