@@ -347,11 +347,16 @@ pub fn simulate(sc: &Scenario) -> Result<ChainResult, ChainError> {
     for (t_a, t_b, dp_in) in segments(sc) {
         system.dp_in = dp_in;
         rec.dp_in = dp_in;
+        system.collapsed = None;
         let res = solver.integrate(&mut system, t_a, &mut y, t_b, &mut events, &mut rec);
-        if let Some((tube, t)) = system.collapsed {
-            return Err(ChainError::TubeCollapsed { tube, t });
+        if let Err(e) = res {
+            // a trial step that collapsed a tube is rejected and retried
+            // smaller; only a failure with a collapse seen is reported so
+            return Err(match system.collapsed {
+                Some((tube, t)) => ChainError::TubeCollapsed { tube, t },
+                None => e.into(),
+            });
         }
-        res?;
     }
     let wall_s = started.elapsed().as_secs_f64();
     let st = solver.stats();

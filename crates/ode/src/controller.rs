@@ -70,6 +70,9 @@ impl<'a> Atol<'a> {
 /// `|h| err5² / sqrt(n (err5² + 0.01 err3²))` over `n` controlled components.
 #[inline]
 pub fn combine_error(h: f64, err5_sq: f64, err3_sq: f64, n: usize) -> f64 {
+    if n == 0 {
+        return 0.0;
+    }
     let mut deno = err5_sq + ERR3_WEIGHT * err3_sq;
     if deno <= 0.0 {
         deno = 1.0;
@@ -165,7 +168,9 @@ impl Controller {
 /// Hairer's step-size-too-small test `0.1 |h| <= |t| uround`, plus `h` underflow or NaN.
 #[inline]
 pub fn step_too_small(t: f64, h: f64) -> bool {
-    !(0.1 * h.abs() > t.abs() * UROUND) || h.abs() < f64::MIN_POSITIVE
+    // written so that a NaN step size also counts as too small
+    let resolvable = 0.1 * h.abs() > t.abs() * UROUND;
+    !resolvable || h.abs() < f64::MIN_POSITIVE
 }
 
 /// Hairer's HINIT: initial step-size guess for an order-8 method (sign = `posneg`).

@@ -77,9 +77,15 @@ impl DenseOutput {
     ///
     /// Meant for `t` within the step; outside it the polynomial is extrapolated.
     pub fn eval(&self, t: f64, out: &mut [f64]) {
+        self.eval_theta((t - self.t_old) / self.h, out);
+    }
+
+    /// Evaluates all components at `t_old + theta * h` (`theta = 0`: `y_old` exactly,
+    /// `theta = 1`: `y_new` up to rounding, free of the rounding of `t_old + h`).
+    pub fn eval_theta(&self, theta: f64, out: &mut [f64]) {
         assert_eq!(out.len(), self.n, "dense output: wrong length of `out`");
         let n = self.n;
-        let s = (t - self.t_old) / self.h;
+        let s = theta;
         let s1 = 1.0 - s;
         let (r0, rest) = self.r.split_at(n);
         let (r1, rest) = rest.split_at(n);
@@ -120,21 +126,39 @@ impl DenseOutput {
         {
             let ks = [&k[0], &k[6], &k[7], &k[8], &k[9], &k[10], &k[11], &k[12]];
             let a = A[13];
-            combo(ytmp, y_old, h, ks.map(|v| &v[..]), [a[0], a[6], a[7], a[8], a[9], a[10], a[11], a[12]]);
+            combo(
+                ytmp,
+                y_old,
+                h,
+                ks.map(|v| &v[..]),
+                [a[0], a[6], a[7], a[8], a[9], a[10], a[11], a[12]],
+            );
         }
         sys.rhs(t + C[13] * h, ytmp, &mut k[13]);
         // stage 15
         {
             let ks = [&k[0], &k[5], &k[6], &k[7], &k[10], &k[11], &k[12], &k[13]];
             let a = A[14];
-            combo(ytmp, y_old, h, ks.map(|v| &v[..]), [a[0], a[5], a[6], a[7], a[10], a[11], a[12], a[13]]);
+            combo(
+                ytmp,
+                y_old,
+                h,
+                ks.map(|v| &v[..]),
+                [a[0], a[5], a[6], a[7], a[10], a[11], a[12], a[13]],
+            );
         }
         sys.rhs(t + C[14] * h, ytmp, &mut k[14]);
         // stage 16
         {
             let ks = [&k[0], &k[5], &k[6], &k[7], &k[8], &k[12], &k[13], &k[14]];
             let a = A[15];
-            combo(ytmp, y_old, h, ks.map(|v| &v[..]), [a[0], a[5], a[6], a[7], a[8], a[12], a[13], a[14]]);
+            combo(
+                ytmp,
+                y_old,
+                h,
+                ks.map(|v| &v[..]),
+                [a[0], a[5], a[6], a[7], a[8], a[12], a[13], a[14]],
+            );
         }
         sys.rhs(t + C[15] * h, ytmp, &mut k[15]);
 

@@ -152,6 +152,9 @@ pub const EVENT_ATOL: f64 = 1e-300;
 /// Maximal number of refinement iterations (never reached in practice).
 const MAX_ITER: usize = 200;
 
+/// Fraction of the tolerance by which trial points are kept away from the bracket ends.
+const NUDGE: f64 = 0.1;
+
 /// After this many iterations the refinement switches to pure bisection.
 const BISECT_AFTER: usize = 60;
 
@@ -204,8 +207,10 @@ pub(crate) fn locate_root<F: FnMut(f64) -> f64>(
         if !(c > lo && c < hi) {
             c = 0.5 * (a + b);
         }
-        // keep c at least tol/2 inside the bracket, so that it shrinks below tol quickly
-        let delta = 0.5 * tol;
+        // keep c at least NUDGE * tol inside the bracket: once the secant iterate has
+        // converged on one side, the next point lands just across the root and the bracket
+        // collapses below tol, with the far end within about NUDGE * tol of the root
+        let delta = NUDGE * tol;
         if (c - a).abs() < delta {
             c = a + dir * delta;
         } else if (b - c).abs() < delta {

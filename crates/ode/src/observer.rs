@@ -176,7 +176,13 @@ pub fn uniform_times(t0: f64, t1: f64, count: usize) -> Vec<f64> {
         _ => {
             let dt = (t1 - t0) / (count - 1) as f64;
             (0..count)
-                .map(|i| if i + 1 == count { t1 } else { t0 + i as f64 * dt })
+                .map(|i| {
+                    if i + 1 == count {
+                        t1
+                    } else {
+                        t0 + i as f64 * dt
+                    }
+                })
                 .collect()
         }
     }

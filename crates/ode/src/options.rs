@@ -121,7 +121,10 @@ impl Options {
             return invalid(format!("fac_min must lie in (0, 1], got {}", self.fac_min));
         }
         if !(self.fac_max >= 1.0 && self.fac_max.is_finite()) {
-            return invalid(format!("fac_max must be finite and >= 1, got {}", self.fac_max));
+            return invalid(format!(
+                "fac_max must be finite and >= 1, got {}",
+                self.fac_max
+            ));
         }
         if !(0.0..=0.2).contains(&self.beta) {
             return invalid(format!("beta must lie in [0, 0.2], got {}", self.beta));

@@ -42,7 +42,10 @@ pub fn normalised_error(y: &[f64], reference: &[f64], options: &Options) -> f64 
 }
 
 /// Integrates `problem` from `t0` to `t_end` with `options` and compares with its reference.
-pub fn check<P: ReferenceProblem>(problem: &mut P, options: Options) -> Result<CheckReport, OdeError> {
+pub fn check<P: ReferenceProblem>(
+    problem: &mut P,
+    options: Options,
+) -> Result<CheckReport, OdeError> {
     let mut y = problem.y0();
     let (t0, t1) = (problem.t0(), problem.t_end());
     let mut solver = Dop853::new(y.len(), options)?;

@@ -138,6 +138,8 @@ impl Workspace {
             }
         }
         sys.rhs(t + C[1] * h, ytmp, &mut k[1]);
+        // stage!(s, [j, ..]): k[s] = f(t + c[s] h, y + h Σ_j A[s][j] k[j]) with 0-based
+        // indices, listing exactly the non-zero a_sj of the tableau, in Hairer's order
         macro_rules! stage {
             ($s:expr, [$($j:expr),+]) => {{
                 combo(ytmp, y, h, [$(&k[$j][..]),+], [$(A[$s][$j]),+]);
@@ -158,14 +160,34 @@ impl Workspace {
             ytmp,
             y,
             h,
-            [&k[0][..], &k[3], &k[4], &k[5], &k[6], &k[7], &k[8], &k[9], &k[10]],
-            [A[11][0], A[11][3], A[11][4], A[11][5], A[11][6], A[11][7], A[11][8], A[11][9], A[11][10]],
+            [
+                &k[0][..],
+                &k[3],
+                &k[4],
+                &k[5],
+                &k[6],
+                &k[7],
+                &k[8],
+                &k[9],
+                &k[10],
+            ],
+            [
+                A[11][0], A[11][3], A[11][4], A[11][5], A[11][6], A[11][7], A[11][8], A[11][9],
+                A[11][10],
+            ],
         );
         sys.rhs(t + h, ytmp, &mut k[11]);
     }
 
     /// `y_new = y + h Σ b_i k_i` and Hairer's error measure over the first `nc` components.
-    fn solution_and_error(&mut self, y: &[f64], h: f64, rtol: f64, atol: Atol<'_>, nc: usize) -> f64 {
+    fn solution_and_error(
+        &mut self,
+        y: &[f64],
+        h: f64,
+        rtol: f64,
+        atol: Atol<'_>,
+        nc: usize,
+    ) -> f64 {
         let n = y.len();
         let k = &self.k;
         let (k0, k5, k6, k7) = (&k[0][..n], &k[5][..n], &k[6][..n], &k[7][..n]);
@@ -211,7 +233,13 @@ impl Workspace {
 
 /// `out = y + h * Σ_m a[m] ks[m]` component-wise, summing in the order given (as Hairer).
 #[inline(always)]
-pub(crate) fn combo<const M: usize>(out: &mut [f64], y: &[f64], h: f64, ks: [&[f64]; M], a: [f64; M]) {
+pub(crate) fn combo<const M: usize>(
+    out: &mut [f64],
+    y: &[f64],
+    h: f64,
+    ks: [&[f64]; M],
+    a: [f64; M],
+) {
     let n = out.len();
     let y = &y[..n];
     let ks = ks.map(|k| &k[..n]);
@@ -366,10 +394,14 @@ impl Dop853 {
     ) -> Result<(), OdeError> {
         self.check_dims(sys, y)?;
         if n_steps == 0 {
-            return Err(OdeError::InvalidOptions("n_steps must be at least 1".into()));
+            return Err(OdeError::InvalidOptions(
+                "n_steps must be at least 1".into(),
+            ));
         }
         if !(t0.is_finite() && t_end.is_finite()) {
-            return Err(OdeError::InvalidOptions("t0 and t_end must be finite".into()));
+            return Err(OdeError::InvalidOptions(
+                "t0 and t_end must be finite".into(),
+            ));
         }
         let ws = &mut self.ws;
         let n = self.dim;
@@ -381,7 +413,7 @@ impl Dop853 {
             let t = t0 + step as f64 * h;
             ws.stages(sys, t, y, h);
             st.rhs_evaluations += 11;
-            // error measure computed for free but unused (no control); nc = 0 skips it
+            // nc = 0: only the solution, no error measure
             let _ = ws.solution_and_error(y, h, 0.0, atol, 0);
             if !all_finite(&ws.y_new[..n]) {
                 return Err(OdeError::NonFinite { t });
@@ -415,7 +447,9 @@ impl Dop853 {
     {
         self.check_dims(sys, y)?;
         if !(t0.is_finite() && t_end.is_finite()) {
-            return Err(OdeError::InvalidOptions("t0 and t_end must be finite".into()));
+            return Err(OdeError::InvalidOptions(
+                "t0 and t_end must be finite".into(),
+            ));
         }
         let mut found = Vec::new();
         let outcome = |t, status, events| Outcome {
@@ -493,7 +527,12 @@ impl Dop853 {
                     steps: attempted,
                 });
             }
-            if controller::step_too_small(t, h) {
+            let remaining = t_end - t;
+            if controller::step_too_small(t, remaining) {
+                // the rest of the interval is below the resolution of t: finish with it
+                h = remaining;
+                last = true;
+            } else if controller::step_too_small(t, h) {
                 return Err(if nonfinite > 0 {
                     OdeError::NonFinite { t }
                 } else {
@@ -508,7 +547,7 @@ impl Dop853 {
             ws.stages(sys, t, y, h);
             st.rhs_evaluations += 11;
             let err = ws.solution_and_error(y, h, opts.rtol, atol, nc);
-            let mut finite = err.is_finite() && all_finite(&ws.y_new[nc..]);
+            let mut finite = err.is_finite() && all_finite(&ws.y_new);
             let mut decision = Decision::Reject { h_new: h };
             if finite {
                 decision = ctrl.decide(err, h);
@@ -572,7 +611,11 @@ impl Dop853 {
                             }
                             h = h_next;
                         }
-                        StepEnd::Stop { t: t_stop, status, at } => {
+                        StepEnd::Stop {
+                            t: t_stop,
+                            status,
+                            at,
+                        } => {
                             match at {
                                 StateAt::Old => {}
                                 StateAt::New => y.copy_from_slice(&ws.y_new),

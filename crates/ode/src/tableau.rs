@@ -60,9 +60,7 @@ pub const A: [[f64; 16]; 16] = [
     // stage 1: c1 = 0
     [0.0; 16],
     // stage 2: c2 = 0.526001519587677318785587544488e-01
-    row(&[
-        (0, 5.26001519587677318785587544488e-2),
-    ]),
+    row(&[(0, 5.26001519587677318785587544488e-2)]),
     // stage 3: c3 = 0.789002279381515978178381316732e-01
     row(&[
         (0, 1.97250569845378994544595329183e-2),
@@ -381,8 +379,16 @@ mod tests {
 
     #[test]
     fn error_estimator_weights() {
-        assert!(E5.iter().sum::<f64>().abs() < TOL, "sum E5 = {}", E5.iter().sum::<f64>());
-        assert!(E3.iter().sum::<f64>().abs() < TOL, "sum E3 = {}", E3.iter().sum::<f64>());
+        assert!(
+            E5.iter().sum::<f64>().abs() < TOL,
+            "sum E5 = {}",
+            E5.iter().sum::<f64>()
+        );
+        assert!(
+            E3.iter().sum::<f64>().abs() < TOL,
+            "sum E3 = {}",
+            E3.iter().sum::<f64>()
+        );
         assert!((BHH.iter().sum::<f64>() - 1.0).abs() < TOL);
         // E5 = b - b5 with b5 of order 5: annihilates c^k, k = 0..4; E3 likewise for k = 0..2
         for k in 0..5 {
@@ -404,8 +410,8 @@ mod tests {
         for d in &D {
             assert!(d[1..5].iter().all(|&x| x == 0.0));
         }
-        for i in 13..16 {
-            assert!(A[i][1..5].iter().all(|&x| x == 0.0), "row {i}");
+        for (i, row) in A.iter().enumerate().skip(13) {
+            assert!(row[1..5].iter().all(|&x| x == 0.0), "row {i}");
         }
     }
 }

@@ -59,8 +59,16 @@ fn dense_output_error_is_at_tolerance_level() {
             .unwrap();
         assert_eq!(out.stats.dense_evaluations, out.stats.accepted_steps);
         // normalised errors O(1), interior no worse than a small multiple of the step ends
-        assert!(checker.endpoints < 20.0, "tol {tol}: endpoints {}", checker.endpoints);
-        assert!(checker.interior < 20.0, "tol {tol}: interior {}", checker.interior);
+        assert!(
+            checker.endpoints < 20.0,
+            "tol {tol}: endpoints {}",
+            checker.endpoints
+        );
+        assert!(
+            checker.interior < 20.0,
+            "tol {tol}: interior {}",
+            checker.interior
+        );
         assert!(
             checker.interior < 3.0 * checker.endpoints + 1.0,
             "tol {tol}: interior {} vs endpoints {}",
@@ -80,7 +88,7 @@ struct EndpointChecker {
 impl Observer for EndpointChecker {
     fn on_step(&mut self, step: &mut StepView<'_>) -> Control {
         let n = step.y().len();
-        let (t_old, t) = (step.t_old(), step.t());
+        let (t_old, t, h) = (step.t_old(), step.t(), step.h());
         let y_old = step.y_old().to_vec();
         let y = step.y().to_vec();
         let d = step.dense();
@@ -88,11 +96,26 @@ impl Observer for EndpointChecker {
         let mut out = vec![0.0; n];
         d.eval(t_old, &mut out);
         assert_eq!(out, y_old, "theta = 0 reproduces y_old exactly");
-        d.eval(t, &mut out);
+        d.eval_theta(0.0, &mut out);
+        assert_eq!(out, y_old);
+        d.eval_theta(1.0, &mut out);
         for i in 0..n {
             let e = (out[i] - y[i]).abs() / y[i].abs().max(1.0);
             self.worst_end = self.worst_end.max(e);
+        }
+        // at the floating-point time t = fl(t_old + h) the polynomial differs from y_new by
+        // the rounding of t times the slope: allow |dy/dt| * 4 ulp(t)
+        d.eval(t, &mut out);
+        for i in 0..n {
             assert_eq!(d.eval_component(i, t), out[i]);
+            let slope = (y[i] - y_old[i]).abs() / h.abs();
+            let allowed = 1e-15 * y[i].abs().max(1.0) + 4.0 * slope * f64::EPSILON * t.abs();
+            assert!(
+                (out[i] - y[i]).abs() <= 2.0 * allowed,
+                "t = {t}: {} vs {}",
+                out[i],
+                y[i]
+            );
         }
         self.steps += 1;
         Control::Continue
@@ -105,10 +128,21 @@ fn dense_output_agrees_with_step_ends() {
     let mut y = Arenstorf::Y0;
     let mut solver = Dop853::new(4, Options::with_tolerances(1e-9, 1e-9)).unwrap();
     let out = solver
-        .integrate(&mut Arenstorf::default(), 0.0, &mut y, Arenstorf::PERIOD, &mut NoEvents, &mut checker)
+        .integrate(
+            &mut Arenstorf::default(),
+            0.0,
+            &mut y,
+            Arenstorf::PERIOD,
+            &mut NoEvents,
+            &mut checker,
+        )
         .unwrap();
     assert_eq!(checker.steps, out.stats.accepted_steps);
-    assert!(checker.worst_end < 1e-14, "theta = 1: {}", checker.worst_end);
+    assert!(
+        checker.worst_end < 1e-14,
+        "theta = 1: {}",
+        checker.worst_end
+    );
 }
 
 #[test]
@@ -118,11 +152,21 @@ fn dense_output_is_lazy() {
     let mut solver = Dop853::new(4, options.clone()).unwrap();
     let mut y = Arenstorf::Y0;
     let out = solver
-        .integrate(&mut Arenstorf::default(), 0.0, &mut y, Arenstorf::PERIOD, &mut NoEvents, &mut NoObserver)
+        .integrate(
+            &mut Arenstorf::default(),
+            0.0,
+            &mut y,
+            Arenstorf::PERIOD,
+            &mut NoEvents,
+            &mut NoObserver,
+        )
         .unwrap();
     let s = out.stats;
     assert_eq!(s.dense_evaluations, 0);
-    assert_eq!(s.rhs_evaluations, 2 + 12 * s.accepted_steps + 11 * s.rejected_steps);
+    assert_eq!(
+        s.rhs_evaluations,
+        2 + 12 * s.accepted_steps + 11 * s.rejected_steps
+    );
 
     // an observer that only looks at the step ends does not trigger it either
     struct Ends(usize);
@@ -135,7 +179,14 @@ fn dense_output_is_lazy() {
     }
     let mut y = Arenstorf::Y0;
     let out2 = solver
-        .integrate(&mut Arenstorf::default(), 0.0, &mut y, Arenstorf::PERIOD, &mut NoEvents, &mut Ends(0))
+        .integrate(
+            &mut Arenstorf::default(),
+            0.0,
+            &mut y,
+            Arenstorf::PERIOD,
+            &mut NoEvents,
+            &mut Ends(0),
+        )
         .unwrap();
     assert_eq!(out2.stats, s);
 
@@ -153,22 +204,50 @@ fn dense_output_is_lazy() {
     }
     let mut y = Arenstorf::Y0;
     let out3 = solver
-        .integrate(&mut Arenstorf::default(), 0.0, &mut y, Arenstorf::PERIOD, &mut NoEvents, &mut Twice)
+        .integrate(
+            &mut Arenstorf::default(),
+            0.0,
+            &mut y,
+            Arenstorf::PERIOD,
+            &mut NoEvents,
+            &mut Twice,
+        )
         .unwrap();
     assert_eq!(out3.stats.dense_evaluations, s.accepted_steps);
-    assert_eq!(out3.stats.rhs_evaluations, s.rhs_evaluations + 3 * s.accepted_steps);
+    assert_eq!(
+        out3.stats.rhs_evaluations,
+        s.rhs_evaluations + 3 * s.accepted_steps
+    );
 
     // a grid: dense output only in steps with an output time strictly inside
     let mut grid = Grid::uniform_states(0.0, Arenstorf::PERIOD, 5);
     let mut y = Arenstorf::Y0;
     let out4 = solver
-        .integrate(&mut Arenstorf::default(), 0.0, &mut y, Arenstorf::PERIOD, &mut NoEvents, &mut grid)
+        .integrate(
+            &mut Arenstorf::default(),
+            0.0,
+            &mut y,
+            Arenstorf::PERIOD,
+            &mut NoEvents,
+            &mut grid,
+        )
         .unwrap();
-    assert_eq!(out4.stats.dense_evaluations, 3, "t0 and t_end are step ends");
+    assert_eq!(
+        out4.stats.dense_evaluations, 3,
+        "t0 and t_end are step ends"
+    );
     assert_eq!(out4.stats.rhs_evaluations, s.rhs_evaluations + 9);
     assert_eq!(grid.recorded_times(), grid.times());
-    assert_eq!(grid.values()[0], Arenstorf::Y0.to_vec(), "first point is y0 exactly");
-    assert_eq!(grid.values()[4], y.to_vec(), "last point is the final state exactly");
+    assert_eq!(
+        grid.values()[0],
+        Arenstorf::Y0.to_vec(),
+        "first point is y0 exactly"
+    );
+    assert_eq!(
+        grid.values()[4],
+        y.to_vec(),
+        "last point is the final state exactly"
+    );
 }
 
 #[test]
@@ -178,7 +257,14 @@ fn grid_with_projection() {
     let mut grid = Grid::uniform(0.0, std::f64::consts::PI, 7, |_t: f64, y: &[f64]| y[0]);
     let mut solver = Dop853::new(2, Options::with_tolerances(1e-12, 1e-12)).unwrap();
     solver
-        .integrate(&mut p, 0.0, &mut y, std::f64::consts::PI, &mut NoEvents, &mut grid)
+        .integrate(
+            &mut p,
+            0.0,
+            &mut y,
+            std::f64::consts::PI,
+            &mut NoEvents,
+            &mut grid,
+        )
         .unwrap();
     assert!(grid.is_complete());
     for (t, q) in grid.recorded_times().iter().zip(grid.values()) {

@@ -15,7 +15,13 @@ fn fitted_order(ns: &[usize], errors: &[f64]) -> f64 {
     sxy / sxx
 }
 
-fn errors<S: OdeSystem>(sys: &mut S, y0: &[f64], t1: f64, ns: &[usize], reference: &[f64]) -> Vec<f64> {
+fn errors<S: OdeSystem>(
+    sys: &mut S,
+    y0: &[f64],
+    t1: f64,
+    ns: &[usize],
+    reference: &[f64],
+) -> Vec<f64> {
     let mut solver = Dop853::new(y0.len(), Options::default()).unwrap();
     ns.iter()
         .map(|&n| {
@@ -23,19 +29,24 @@ fn errors<S: OdeSystem>(sys: &mut S, y0: &[f64], t1: f64, ns: &[usize], referenc
             let stats = solver.integrate_fixed(sys, 0.0, &mut y, t1, n).unwrap();
             assert_eq!(stats.rhs_evaluations, 12 * n);
             assert_eq!(stats.accepted_steps, n);
-            y.iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+            y.iter()
+                .zip(reference)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
         })
         .collect()
 }
 
 #[test]
 fn order_eight_on_linear_problem() {
-    let mut p = HarmonicOscillator::sine(20.0);
+    let p = HarmonicOscillator::sine(20.0);
     let ns = [16, 32, 64, 128];
     let errs = errors(&mut p.clone(), &p.y0, 20.0, &ns, &p.exact(20.0));
     let order = fitted_order(&ns, &errs);
-    assert!((7.5..=8.5).contains(&order), "order {order}, errors {errs:?}");
-    let _ = &mut p;
+    assert!(
+        (7.5..=8.5).contains(&order),
+        "order {order}, errors {errs:?}"
+    );
 }
 
 #[test]
@@ -54,5 +65,8 @@ fn order_eight_on_nonlinear_problem() {
     let ns = [20, 40, 80];
     let errs = errors(&mut sys, &y0, 5.0, &ns, &reference);
     let order = fitted_order(&ns, &errs);
-    assert!((7.5..=8.5).contains(&order), "order {order}, errors {errs:?}");
+    assert!(
+        (7.5..=8.5).contains(&order),
+        "order {order}, errors {errs:?}"
+    );
 }

@@ -1,11 +1,16 @@
 //! Accuracy and pinned work counts on published reference problems.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
+// reference digits are copied verbatim from Hairer's printed output
+#![allow(clippy::excessive_precision)]
 
 use ode::problems::{check, Arenstorf, HarmonicOscillator, Pleiades, ReferenceProblem, VanDerPol};
 use ode::{Dop853, Grid, NoEvents, NoObserver, Options, Stats};
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -15,7 +20,11 @@ fn arenstorf_orbit_closes_at_several_tolerances() {
     // 6.7e-4 and 1.3e-6 for the first two, we 6.7e-4 and 8.6e-7).
     let mut previous = f64::INFINITY;
     for (tol, bound) in [(1e-7, 2e-3), (1e-10, 3e-6), (1e-13, 1e-8)] {
-        let report = check(&mut Arenstorf::default(), Options::with_tolerances(tol, tol)).unwrap();
+        let report = check(
+            &mut Arenstorf::default(),
+            Options::with_tolerances(tol, tol),
+        )
+        .unwrap();
         let err = max_abs_diff(&report.y, &Arenstorf::Y0);
         assert!(err < bound, "tol {tol}: error {err}");
         assert!(err < previous);
@@ -56,7 +65,10 @@ fn arenstorf_pinned_counts() {
         let mut problem = Arenstorf::default();
         let report = check(&mut problem, Options::with_tolerances(tol, tol)).unwrap();
         assert_eq!(report.stats, stats, "tol {tol}");
-        assert_eq!(problem.calls, stats.rhs_evaluations, "every RHS call is counted");
+        assert_eq!(
+            problem.calls, stats.rhs_evaluations,
+            "every RHS call is counted"
+        );
         assert_eq!(
             stats.rhs_evaluations,
             2 + 12 * stats.accepted_steps + 11 * stats.rejected_steps
@@ -108,7 +120,14 @@ fn van_der_pol_reproduces_hairers_driver_output() {
     }
     let mut grid = Grid::states(times);
     let out = solver
-        .integrate(&mut VanDerPol::default(), 0.0, &mut y, 2.0, &mut NoEvents, &mut grid)
+        .integrate(
+            &mut VanDerPol::default(),
+            0.0,
+            &mut y,
+            2.0,
+            &mut NoEvents,
+            &mut grid,
+        )
         .unwrap();
 
     // Hairer: 1469 steps, 1348 accepted, 121 rejected
@@ -149,7 +168,11 @@ fn harmonic_oscillator_exact_solution() {
     for tol in [1e-6, 1e-9, 1e-12] {
         let mut p = HarmonicOscillator::sine(30.0);
         let report = check(&mut p, Options::with_tolerances(tol, tol)).unwrap();
-        assert!(report.error < 100.0, "tol {tol}: normalised error {}", report.error);
+        assert!(
+            report.error < 100.0,
+            "tol {tol}: normalised error {}",
+            report.error
+        );
         assert_eq!(report.y.len(), p.reference().len());
     }
 }
@@ -160,7 +183,14 @@ fn arenstorf_backward_in_time() {
     let mut solver = Dop853::new(4, Options::with_tolerances(1e-10, 1e-10)).unwrap();
     let mut y = Arenstorf::Y0;
     let out = solver
-        .integrate(&mut Arenstorf::default(), Arenstorf::PERIOD, &mut y, 0.0, &mut NoEvents, &mut NoObserver)
+        .integrate(
+            &mut Arenstorf::default(),
+            Arenstorf::PERIOD,
+            &mut y,
+            0.0,
+            &mut NoEvents,
+            &mut NoObserver,
+        )
         .unwrap();
     assert_eq!(out.t, 0.0);
     assert!(max_abs_diff(&y, &Arenstorf::Y0) < 3e-6);

@@ -175,11 +175,93 @@ impl<'a, DB: DrawingBackend> Ctx<'a, DB> {
         if pts.len() < 2 {
             return Ok(());
         }
+        if self.flavor == Flavor::Bitmap {
+            return self.raster_polyline(pts, c, width);
+        }
         let pts: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| (ri(x), ri(y))).collect();
         self.area.draw(&PathElement::new(
             pts,
             ShapeStyle::from(c).stroke_width(self.stroke(width)),
         ))?;
+        Ok(())
+    }
+
+    /// Anti-aliased thick polyline with round joins and caps, rasterised by
+    /// hand: coverage of each pixel is taken from its distance to the nearest
+    /// segment, and the maximum over all segments is blended once. (plotters
+    /// turns a thick path into one polygon, which shows holes and spikes where
+    /// dense data turns sharply, and per-segment polygons leave seams.)
+    fn raster_polyline(&self, pts: &[(f64, f64)], c: RGBAColor, width: f64) -> DResult {
+        let r = 0.5 * width.max(1.0);
+        let (w, h) = self.area.dim_in_pixel();
+        let (w, h) = (w as i64, h as i64);
+        let finite = pts.iter().all(|p| p.0.is_finite() && p.1.is_finite());
+        if !finite || w == 0 || h == 0 {
+            return Ok(());
+        }
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for p in pts {
+            x0 = x0.min(p.0);
+            y0 = y0.min(p.1);
+            x1 = x1.max(p.0);
+            y1 = y1.max(p.1);
+        }
+        let clampi = |v: f64, hi: i64| (v as i64).clamp(0, hi - 1);
+        let (bx0, bx1) = (
+            clampi((x0 - r - 1.0).floor(), w),
+            clampi((x1 + r + 1.0).ceil(), w),
+        );
+        let (by0, by1) = (
+            clampi((y0 - r - 1.0).floor(), h),
+            clampi((y1 + r + 1.0).ceil(), h),
+        );
+        let bw = (bx1 - bx0 + 1) as usize;
+        let bh = (by1 - by0 + 1) as usize;
+        let mut cov = vec![0f32; bw * bh];
+        let reach = r + 1.0;
+        for seg in pts.windows(2) {
+            let (a, b) = (seg[0], seg[1]);
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let ll = dx * dx + dy * dy;
+            let len = ll.sqrt();
+            let sy0 = ((a.1.min(b.1) - reach).floor() as i64).max(by0);
+            let sy1 = ((a.1.max(b.1) + reach).ceil() as i64).min(by1);
+            let sx_lo = ((a.0.min(b.0) - reach).floor() as i64).max(bx0);
+            let sx_hi = ((a.0.max(b.0) + reach).ceil() as i64).min(bx1);
+            for py in sy0..=sy1 {
+                let cy = py as f64 + 0.5;
+                // x-range of this row within `reach` of the segment's line
+                let (mut xa, mut xb) = (sx_lo, sx_hi);
+                if dy.abs() > 1e-9 && len > 0.0 {
+                    let xl = a.0 + (cy - a.1) * dx / dy;
+                    let half = reach * len / dy.abs();
+                    xa = xa.max((xl - half).floor() as i64);
+                    xb = xb.min((xl + half).ceil() as i64);
+                }
+                for px in xa..=xb {
+                    let cx = px as f64 + 0.5;
+                    let t = if ll > 0.0 {
+                        (((cx - a.0) * dx + (cy - a.1) * dy) / ll).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    let (ex, ey) = (cx - a.0 - t * dx, cy - a.1 - t * dy);
+                    let v = (r + 0.5 - (ex * ex + ey * ey).sqrt()).clamp(0.0, 1.0) as f32;
+                    if v > 0.0 {
+                        let i = (py - by0) as usize * bw + (px - bx0) as usize;
+                        if v > cov[i] {
+                            cov[i] = v;
+                        }
+                    }
+                }
+            }
+        }
+        for (i, &v) in cov.iter().enumerate() {
+            if v > 0.0 {
+                let p = (bx0 as i32 + (i % bw) as i32, by0 as i32 + (i / bw) as i32);
+                self.area.draw_pixel(p, &c.mix(v as f64))?;
+            }
+        }
         Ok(())
     }
 
@@ -320,6 +402,29 @@ impl<'a, DB: DrawingBackend> Ctx<'a, DB> {
             self.area.draw_pixel(p, &c)?;
         }
         Ok(())
+    }
+
+    /// Like [`Ctx::text`] (horizontal only) on a filled background box, for
+    /// labels that sit on top of data.
+    pub fn text_on(&self, text: &str, x: f64, y: f64, spec: TextSpec, bg: RGBAColor) -> DResult {
+        if text.is_empty() {
+            return Ok(());
+        }
+        let size = spec.size.max(1.0);
+        let w = self.text_width(text, size)?;
+        let x0 = match spec.h {
+            HAlign::Left => x,
+            HAlign::Center => x - 0.5 * w,
+            HAlign::Right => x - w,
+        };
+        let y0 = match spec.v {
+            VAlign::Top => y,
+            VAlign::Center => y - 0.5 * size,
+            VAlign::Bottom => y - size,
+        };
+        let p = 0.15 * size;
+        self.fill_rect(x0 - p, y0, x0 + w + p, y0 + size, bg)?;
+        self.text(text, x, y, spec)
     }
 
     /// Greedy word wrap of `text` (which may contain '\n') to `width` pixels.
@@ -474,6 +579,7 @@ fn downsample(buf: &[u8], w: usize, h: usize, f: usize) -> Vec<u8> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

@@ -152,6 +152,9 @@ pub struct Figure {
     pub caption: Option<String>,
 }
 
+/// Axis-space (x, y) ranges of a plot.
+pub(crate) type Ranges = ((f64, f64), (f64, f64));
+
 /// Default figure size.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 560);
 
@@ -253,7 +256,7 @@ impl Figure {
     }
 
     /// Checks the figure and computes its axis-space ranges.
-    pub(crate) fn validate(&self) -> Result<((f64, f64), (f64, f64)), PlotError> {
+    pub(crate) fn validate(&self) -> Result<Ranges, PlotError> {
         check_size(&self.title, self.size)?;
         for (i, s) in self.series.iter().enumerate() {
             if s.x.len() != s.y.len() {
@@ -301,7 +304,8 @@ impl Figure {
             }
         }
         let have_data = !xs.is_empty();
-        if !have_data && !(self.x_range.is_some() && self.y_range.is_some()) {
+        let frame_only = self.x_range.is_some() && self.y_range.is_some();
+        if !have_data && !frame_only {
             let reason = if self.series.is_empty() {
                 "it has no series"
             } else {
@@ -377,7 +381,7 @@ impl Figure {
         let axes = Axes::layout(ctx, m, region, spec)?;
         let f = axes.frame;
         axes.draw_grid(ctx)?;
-        self.draw_reflines(ctx, &f, &m)?;
+        self.draw_reflines(ctx, &f, &m, false)?;
 
         let mut drawn: Vec<Vec<Pt>> = Vec::new(); // pixel polylines, for legend placement
         let mut marks: Vec<Pt> = Vec::new();
@@ -387,8 +391,10 @@ impl Figure {
             let width = s.width.max(1) as f64 * u;
             if matches!(s.style, Style::Line | Style::Dashed | Style::LineMarkers) {
                 for line in geom::clipped_polylines(self.axis_points(s), &f.bbox()) {
-                    let mut px: Vec<Pt> = line.iter().map(|&p| f.map(p)).collect();
+                    let full: Vec<Pt> = line.iter().map(|&p| f.map(p)).collect();
+                    let mut px = full.clone();
                     geom::dedup_pixels(&mut px);
+                    let px = geom::decimate_columns(&px);
                     if s.style == Style::Dashed {
                         let (on, off) = dash_pattern(s.width, u);
                         for d in geom::dashes(&px, on, off) {
@@ -397,7 +403,9 @@ impl Figure {
                     } else {
                         ctx.polyline(&px, color.to_rgba(), width)?;
                     }
-                    drawn.push(px);
+                    // legend placement uses the full-resolution line, so PNG
+                    // and SVG pick the same corner
+                    drawn.push(full);
                 }
             }
             if matches!(s.style, Style::Markers | Style::LineMarkers) {
@@ -413,6 +421,8 @@ impl Figure {
             }
         }
 
+        // reference-line labels go above the data
+        self.draw_reflines(ctx, &f, &m, true)?;
         axes.draw_frame(ctx)?;
         self.draw_legend(ctx, &f, &m, &drawn, &marks)?;
 
@@ -434,27 +444,30 @@ impl Figure {
         ctx: &Ctx<'_, DB>,
         f: &Frame,
         m: &Metrics,
+        labels: bool,
     ) -> DResult {
         let u = m.u;
         let c = palette::REFLINE;
         let spec = TextSpec::new(m.small).color(c);
+        let bg = palette::WHITE.mix(0.75);
         for (y, label) in &self.hlines {
             let Some(ay) = self.ty(*y) else { continue };
             if ay < f.y.0 || ay > f.y.1 {
                 continue;
             }
             let py = f.my(ay);
-            for d in geom::dashes(&[(f.left, py), (f.right, py)], 6.0 * u, 4.0 * u) {
-                ctx.polyline(&d, c.to_rgba(), 1.2 * u)?;
-            }
-            if let Some(l) = label {
+            if !labels {
+                for d in geom::dashes(&[(f.left, py), (f.right, py)], 6.0 * u, 4.0 * u) {
+                    ctx.polyline(&d, c.to_rgba(), 1.2 * u)?;
+                }
+            } else if let Some(l) = label {
                 // above the line, or below it when it hugs the top of the frame
                 let (ty, v) = if py - f.top > m.small + 4.0 * u {
                     (py - 2.0 * u, VAlign::Bottom)
                 } else {
                     (py + 2.0 * u, VAlign::Top)
                 };
-                ctx.text(l, f.right - 4.0 * u, ty, spec.align(HAlign::Right, v))?;
+                ctx.text_on(l, f.right - 4.0 * u, ty, spec.align(HAlign::Right, v), bg)?;
             }
         }
         for (x, label) in &self.vlines {
@@ -462,10 +475,11 @@ impl Figure {
                 continue;
             }
             let px = f.mx(*x);
-            for d in geom::dashes(&[(px, f.top), (px, f.bottom)], 6.0 * u, 4.0 * u) {
-                ctx.polyline(&d, c.to_rgba(), 1.2 * u)?;
-            }
-            if let Some(l) = label {
+            if !labels {
+                for d in geom::dashes(&[(px, f.top), (px, f.bottom)], 6.0 * u, 4.0 * u) {
+                    ctx.polyline(&d, c.to_rgba(), 1.2 * u)?;
+                }
+            } else if let Some(l) = label {
                 let w = ctx.text_width(l, m.small)?;
                 // right of the line, or left of it near the right edge
                 let (tx, h) = if px + 4.0 * u + w < f.right - 2.0 * u {
@@ -473,7 +487,7 @@ impl Figure {
                 } else {
                     (px - 4.0 * u, HAlign::Right)
                 };
-                ctx.text(l, tx, f.top + 4.0 * u, spec.align(h, VAlign::Top))?;
+                ctx.text_on(l, tx, f.top + 4.0 * u, spec.align(h, VAlign::Top), bg)?;
             }
         }
         Ok(())
@@ -495,6 +509,7 @@ impl Figure {
             .iter()
             .enumerate()
             .filter_map(|(i, s)| s.label.as_deref().map(|l| (i, s, l)))
+            .filter(|(_, _, l)| !l.is_empty())
             .collect();
         if entries.is_empty() {
             return Ok(());
@@ -775,6 +790,7 @@ impl Extent {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

@@ -110,6 +110,42 @@ pub(crate) fn dedup_pixels(pts: &mut Vec<Pt>) {
     pts.dedup_by(|a, b| a.0.round() == b.0.round() && a.1.round() == b.1.round());
 }
 
+/// Keeps at most four points (first, lowest, highest, last) of every run of
+/// consecutive points within one pixel column: the drawn envelope stays the
+/// same at pixel resolution, but dense data (10^5..10^6 samples) no longer
+/// produces huge SVGs or slow rasterisation.
+pub(crate) fn decimate_columns(pts: &[Pt]) -> Vec<Pt> {
+    if pts.len() < 8 {
+        return pts.to_vec();
+    }
+    let mut out = Vec::with_capacity(pts.len().min(4096));
+    let mut i = 0;
+    while i < pts.len() {
+        let col = pts[i].0.floor();
+        let (mut j, mut lo, mut hi) = (i, i, i);
+        while j + 1 < pts.len() && pts[j + 1].0.floor() == col {
+            j += 1;
+            if pts[j].1 < pts[lo].1 {
+                lo = j;
+            }
+            if pts[j].1 > pts[hi].1 {
+                hi = j;
+            }
+        }
+        let mut idx = [i, lo, hi, j];
+        idx.sort_unstable();
+        let mut last = usize::MAX;
+        for k in idx {
+            if k != last {
+                out.push(pts[k]);
+                last = k;
+            }
+        }
+        i = j + 1;
+    }
+    out
+}
+
 /// Cuts a polyline (pixel space) into dashes of length `on` separated by `off`.
 pub(crate) fn dashes(pts: &[Pt], on: f64, off: f64) -> Vec<Vec<Pt>> {
     let mut out = Vec::new();
@@ -154,6 +190,7 @@ pub(crate) fn dashes(pts: &[Pt], on: f64, off: f64) -> Vec<Vec<Pt>> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 
@@ -198,6 +235,31 @@ mod tests {
         let lines = clipped_polylines(pts, &B);
         assert_eq!(lines.len(), 2);
         assert!(lines.iter().flatten().all(|p| B.contains(*p)));
+    }
+
+    #[test]
+    fn decimation_keeps_envelope() {
+        let pts: Vec<Pt> = (0..1000)
+            .map(|i| {
+                (
+                    i as f64 * 0.01,
+                    if i % 2 == 0 {
+                        0.0
+                    } else {
+                        10.0 + i as f64 * 0.001
+                    },
+                )
+            })
+            .collect();
+        let d = decimate_columns(&pts);
+        assert!(d.len() <= 40, "{}", d.len());
+        assert_eq!(d.first(), pts.first());
+        assert_eq!(d.last(), pts.last());
+        let max = |v: &[Pt]| v.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert_eq!(max(&d), max(&pts));
+        // monotone sparse data is untouched
+        let sparse: Vec<Pt> = (0..20).map(|i| (i as f64 * 3.0, i as f64)).collect();
+        assert_eq!(decimate_columns(&sparse), sparse);
     }
 
     #[test]

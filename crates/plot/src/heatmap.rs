@@ -434,6 +434,7 @@ impl Drawable for SizedHeatmap<'_> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

@@ -56,6 +56,7 @@ pub(crate) const HIGHLIGHT: RGBColor = RGBColor(0xD5, 0x5E, 0x00);
 pub(crate) const WHITE: RGBColor = RGBColor(0xff, 0xff, 0xff);
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

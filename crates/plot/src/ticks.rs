@@ -14,7 +14,11 @@ pub(crate) struct Ticks {
 /// A "nice" step (1, 2 or 5 times a power of ten) whose number of intervals
 /// over `span` is closest to `target`.
 pub(crate) fn nice_step(span: f64, target: usize) -> f64 {
-    let span = if span.is_finite() && span > 0.0 { span } else { 1.0 };
+    let span = if span.is_finite() && span > 0.0 {
+        span
+    } else {
+        1.0
+    };
     let target = target.max(1) as f64;
     let raw = span / target;
     let mag = 10f64.powf(raw.log10().floor());
@@ -226,6 +230,7 @@ pub(crate) fn log10(lo: f64, hi: f64, max_major: usize) -> Ticks {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

@@ -6,7 +6,7 @@ use plotters::style::{Color, RGBColor};
 
 use crate::axes::{Axes, AxesSpec, Metrics, Region};
 use crate::canvas::{Ctx, DResult, Drawable, HAlign, TextSpec, VAlign};
-use crate::figure::Extent;
+use crate::figure::{Extent, Ranges};
 use crate::geom::{self, Pt};
 use crate::palette;
 use crate::ticks;
@@ -97,7 +97,7 @@ impl Waterfall {
     }
 
     /// Checks the data and returns the (x, y) axis ranges.
-    pub(crate) fn validate(&self) -> Result<((f64, f64), (f64, f64)), PlotError> {
+    pub(crate) fn validate(&self) -> Result<Ranges, PlotError> {
         let empty = |reason: &str| PlotError::Empty {
             what: "waterfall",
             title: self.title.clone(),
@@ -241,13 +241,14 @@ impl Waterfall {
             for line in geom::clipped_polylines(self.points(k), &f.bbox()) {
                 let mut px: Vec<Pt> = line.iter().map(|&p| f.map(p)).collect();
                 geom::dedup_pixels(&mut px);
+                let px = geom::decimate_columns(&px);
                 ctx.polyline(&px, color.to_rgba(), width)?;
             }
         }
         axes.draw_frame(ctx)?;
 
         let len = self.offset.abs() / (f.y.1 - f.y.0) * (f.bottom - f.top);
-        if bar && len <= f.bottom - f.top - 8.0 * u {
+        if bar && len >= 8.0 * u && len <= f.bottom - f.top - 8.0 * u {
             // vertical scale bar of length |offset| at the lower right
             let x = f.right + 8.0 * u;
             let y0 = f.bottom - 4.0 * u;
