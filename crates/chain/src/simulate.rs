@@ -165,7 +165,7 @@ impl<'a> Recorder<'a> {
     fn push_energy(&mut self, rec: EnergyRecord) {
         self.max_abs_balance = self.max_abs_balance.max(rec.balance_j.abs());
         self.max_energy = self.max_energy.max(rec.total_j.abs());
-        if self.step_count % self.stride == 0 {
+        if self.step_count.is_multiple_of(self.stride) {
             if self.records.len() >= MAX_ENERGY_RECORDS {
                 let mut keep = false;
                 self.records.retain(|_| {

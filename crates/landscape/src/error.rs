@@ -31,7 +31,7 @@ pub enum LandscapeError {
         /// the key whose value failed
         key: String,
         /// the unit error
-        source: units::UnitError,
+        source: Box<units::UnitError>,
     },
     /// No built-in landscape of that name.
     #[error("unknown built-in landscape '{name}' (known: {known})")]

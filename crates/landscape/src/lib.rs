@@ -331,7 +331,7 @@ impl Landscape {
                             units::parse(v, dim).map_err(|source| LandscapeError::BadQuantity {
                                 spec: spec.to_string(),
                                 key: key.to_string(),
-                                source,
+                                source: Box::new(source),
                             })
                         })
                         .transpose()

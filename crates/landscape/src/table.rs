@@ -200,10 +200,10 @@ impl TableData {
         match &self.pressure {
             Some(p) => {
                 s.push_str("u_pole_m,U_J,dV_m3,p_Pa\n");
-                for i in 0..self.u.len() {
+                for (i, p) in p.iter().enumerate() {
                     s.push_str(&format!(
                         "{:e},{:e},{:e},{:e}\n",
-                        self.u[i], self.energy[i], self.dv[i], p[i]
+                        self.u[i], self.energy[i], self.dv[i], p
                     ));
                 }
             }

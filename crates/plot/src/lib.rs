@@ -3,10 +3,17 @@
 //! Figures are built from plain data (plots never compute physics) and every
 //! figure is written twice, as `stem.png` and `stem.svg`.
 //!
-//! Text uses DejaVu Sans, embedded in the binary and registered with
-//! plotters' `ab_glyph` font support, so PNGs render identically on machines
-//! without any system fonts. (The SVG names the `sans-serif` family and lets
-//! the viewer pick its font.)
+//! Text uses DejaVu Sans, embedded in the binary (`assets/fonts/`), so PNGs
+//! render identically on machines without any system fonts. The font is
+//! registered once with plotters' `ab_glyph` support under the family
+//! `sans-serif` ([`ensure_font`]); PNG text is rasterised from the same bytes
+//! with `ab_glyph` directly, because plotters 0.3.7's own ab_glyph renderer
+//! drops each glyph's left side bearing (uneven letter spacing). The SVG names
+//! the `sans-serif` family and lets the viewer pick its font.
+//!
+//! PNGs are drawn at 2x and box-filtered down (anti-aliased lines), with
+//! lines rasterised by hand (round joins, no holes on dense data); SVG
+//! coordinates are written at 4x under a viewBox for sub-pixel precision.
 //!
 //! * [`Figure`] + [`Series`]: lines, dashed lines, markers; reference lines,
 //!   log y axis, legend, caption — [`render`], [`render_grid`].

@@ -19,7 +19,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Simulate a transition wave in an array of shells (default: the published N = 10 case)
-    Chain(commands::chain::ChainArgs),
+    Chain(Box<commands::chain::ChainArgs>),
     /// Regenerate a figure of the study from simulation records
     Figure(commands::figure::FigureArgs),
 }
@@ -27,7 +27,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Some(Command::Chain(a)) => commands::chain::run(a),
+        Some(Command::Chain(a)) => commands::chain::run(*a),
         Some(Command::Figure(a)) => commands::figure::run(a),
         None => {
             use clap::CommandFactory;

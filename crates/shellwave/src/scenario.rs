@@ -59,7 +59,7 @@ impl Quantity {
         match self {
             Quantity::Number(x) if x.is_finite() => Ok(*x),
             Quantity::Number(x) => bail!("{field}: {x} is not a finite number"),
-            Quantity::Text(s) => units::parse(s, dim).with_context(|| format!("{field}")),
+            Quantity::Text(s) => units::parse(s, dim).with_context(|| field.to_string()),
         }
     }
 }

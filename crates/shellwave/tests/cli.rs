@@ -77,8 +77,8 @@ fn bad_input_fails_cleanly_naming_the_problem() {
     let dec_spec = format!("file:{}", dec_csv.display());
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["chain", "--n", "0"], "n = 0"),
-        (vec!["chain", "--lt", "-28mm"], "'lt'"),
-        (vec!["chain", "--m", "-30g"], "'m (shell 1)'"),
+        (vec!["chain", "--lt=-28mm"], "'lt'"),
+        (vec!["chain", "--m=-30g"], "'m (shell 1)'"),
         (vec!["chain", "--r", "25.4 furlongs"], "furlongs"),
         (vec!["chain", "--dp", "10 psx", "--excite", "pressure"], "psx"),
         (vec!["chain", "--landscape", nan_spec.as_str()], "line 3"),
