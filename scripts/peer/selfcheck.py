@@ -26,7 +26,8 @@ Checks
        sealed outlet: tube N acts as a spring to a fixed wall (ghost
                       u_{N+1} = 0), q = pi (2n + 1) / (2N + 1).
      A mode of amplitude 1e-4 H is started from rest; the period is measured
-     from the downward zero crossings of u_1 (event location) over 20 periods
+     from the downward zero crossings of the modal coordinate phi . u (event
+     location) over 20 periods
      (relative limit 1e-7), and the mode shape must persist.
   4. table: the coefficient-based spline evaluation equals scipy's
      CubicSpline/derivative evaluation; the left_table_range flag works.
@@ -166,8 +167,15 @@ def measure_mode(n_sh, mode, outlet, ks=250.0, H=0.015, a=1.1e-3, m=0.03, lt=0.0
     y0 = np.concatenate((eps * np.cos(q * (j - 0.5)), np.zeros(n_sh)))
     T = 2 * math.pi / omega_th
 
+    # Measure on the modal coordinate phi . u rather than on one shell: the
+    # quadratic terms (U''' u^2/2 in U' and the Boyle curvature) drive modes 0 and 2q at O(eps^2), which
+    # would shift the zero crossings of a single shell at O(eps) relative.
+    # They are orthogonal to phi, so the modal coordinate sees only the true
+    # O(eps^2) frequency shift.
+    phi = np.cos(q * (j - 0.5))
+
     def ev(t, y):
-        return y[0]
+        return float(phi @ y[:n_sh])
     ev.terminal = False
     ev.direction = -1.0  # same-direction crossings: immune to a DC offset
     sol = solve_ivp(ch.make_rhs(0.0), (0.0, 20.5 * T), y0, method="DOP853",
@@ -204,7 +212,7 @@ def check_table(tmp):
     report("table[coefficient evaluation == CubicSpline]", e < 1e-9,
            f"max abs difference {e:.1e}; ua={land.ua:.6e} ub={land.ub:.6e} m")
     # a table that does not cover the motion must raise the flag
-    short = write_table(os.path.join(tmp, "short.csv"), lo=-0.2, hi=1.6, npts=181)
+    short = write_table(os.path.join(tmp, "short.csv"), lo=-0.1, hi=2.02, npts=213)
     try:
         res = cs.run(BASE + ["--landscape-csv", short, "--n", "8", "--beta", "2.5",
                              "--t-end", "0.4"])
