@@ -30,7 +30,8 @@ Checks
      location) over 20 periods
      (relative limit 1e-7), and the mode shape must persist.
   4. table: the coefficient-based spline evaluation equals scipy's
-     CubicSpline/derivative evaluation; the left_table_range flag works.
+     CubicSpline/derivative evaluation; a 521-point table of the quartic gives
+     the quartic's arrival times; the left_table_range flag works.
   5. CLI: the command line prints one JSON object with the required keys.
 """
 from __future__ import annotations
@@ -211,6 +212,15 @@ def check_table(tmp):
             np.max(np.abs(land.ddV(u) - land.sddV(u))) * 1e3)
     report("table[coefficient evaluation == CubicSpline]", e < 1e-9,
            f"max abs difference {e:.1e}; ua={land.ua:.6e} ub={land.ub:.6e} m")
+    # the quartic sampled at 521 points behaves like the analytic quartic
+    q521 = write_table(os.path.join(tmp, "q521.csv"))
+    common = BASE + ["--n", "10", "--beta", "2.5", "--t-end", "0.6", "--rtol", "1e-12",
+                     "--atol", "1e-15"]
+    ta = cs.run(common + ["--landscape-csv", q521])["arrival_times_s"]
+    tq = cs.run(common + ["--landscape", QUARTIC])["arrival_times_s"]
+    dmax = max(abs(x - y) for x, y in zip(ta, tq))
+    report("table[521-point quartic table ~ analytic quartic]", dmax < 1e-7,
+           f"max |t_table - t_quartic| = {dmax:.2e} s (N=10, rtol 1e-12)")
     # a table that does not cover the motion must raise the flag
     short = write_table(os.path.join(tmp, "short.csv"), lo=-0.1, hi=2.02, npts=213)
     try:

@@ -35,8 +35,11 @@ pub struct Layout {
     pub n: usize,
     /// index of the kinematically prescribed shell, if any
     pub prescribed: Option<usize>,
-    /// integrated shells in increasing order
+    /// integrated shells in increasing order (always contiguous:
+    /// `first_free..first_free + n_free()`)
     pub free: Vec<usize>,
+    /// first integrated shell
+    pub first_free: usize,
     /// kind of tubes 0..=N
     pub tubes: Vec<TubeKind>,
 }
@@ -73,10 +76,11 @@ impl Layout {
                 None
             }
         };
-        let free = (0..n).filter(|&s| Some(s) != prescribed).collect();
+        let free: Vec<usize> = (0..n).filter(|&s| Some(s) != prescribed).collect();
         Layout {
             n,
             prescribed,
+            first_free: free.first().copied().unwrap_or(0),
             free,
             tubes,
         }
@@ -102,6 +106,7 @@ mod tests {
         );
         assert_eq!(l.prescribed, Some(0));
         assert_eq!(l.free, vec![1, 2, 3]);
+        assert_eq!(l.first_free, 1);
         use TubeKind::*;
         assert_eq!(l.tubes, vec![Unused, Enclosed, Enclosed, Enclosed, Vented]);
     }

@@ -18,7 +18,7 @@
 use crate::gas;
 use crate::layout::{Layout, TubeKind};
 use crate::params::{Coupling, Direction, Excitation, Scenario};
-use landscape::Landscape;
+use landscape::{ForceVolume, Landscape, Law};
 use std::sync::Arc;
 
 /// Number of quadrature components appended to the state.
@@ -36,6 +36,10 @@ pub struct Model {
     pub mass: Vec<f64>,
     /// per shell, kg/s
     pub damping: Vec<f64>,
+    /// per shell, 1/kg
+    pub inv_mass: Vec<f64>,
+    /// every shell shares one landscape (fast path)
+    pub homogeneous: bool,
     /// per shell: initial displacement u^0
     pub u0: Vec<f64>,
     /// per shell: dV(u^0)
@@ -128,8 +132,11 @@ impl Model {
             .map(|(l, &u)| l.swept_volume(u))
             .collect();
         let energy0 = landscapes.iter().zip(&u0).map(|(l, &u)| l.energy(u)).collect();
+        let homogeneous = landscapes.iter().all(|l| Arc::ptr_eq(l, &landscapes[0]));
         Model {
             layout,
+            homogeneous,
+            inv_mass: sc.shells.iter().map(|s| 1.0 / s.mass).collect(),
             mass: sc.shells.iter().map(|s| s.mass).collect(),
             damping: sc.shells.iter().map(|s| s.damping).collect(),
             landscapes,
@@ -179,35 +186,79 @@ impl Model {
     /// index of a collapsed tube, if any.
     #[inline]
     pub fn evaluate(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
-        let nf = self.layout.n_free();
-        for (k, &s) in self.layout.free.iter().enumerate() {
-            sc.u[s] = y[k];
-            sc.v[s] = y[nf + k];
+        match self.shared_law() {
+            Some(Law::Quartic(q)) => self.evaluate_with(t, y, dp_in, sc, |_, u| ForceVolume {
+                force: q.force(u),
+                dv: q.a * u,
+                dv_slope: q.a,
+            }),
+            Some(Law::Table(tab)) => self.evaluate_with(t, y, dp_in, sc, |_, u| {
+                let (force, dv, dv_slope) = tab.force_and_volume(u);
+                ForceVolume {
+                    force,
+                    dv,
+                    dv_slope,
+                }
+            }),
+            _ => self.evaluate_with(t, y, dp_in, sc, |s, u| self.landscapes[s].force_volume(u)),
         }
+    }
+
+    /// The law every shell shares, if the array is homogeneous.
+    #[inline]
+    fn shared_law(&self) -> Option<&Law> {
+        self.homogeneous.then(|| self.landscapes[0].law())
+    }
+
+    /// [`Model::evaluate`] with the landscape evaluation `law(shell, u)`
+    /// (monomorphised for homogeneous arrays: no per-shell dispatch).
+    #[inline(always)]
+    fn evaluate_with<F: Fn(usize, f64) -> ForceVolume>(
+        &self,
+        t: f64,
+        y: &[f64],
+        dp_in: f64,
+        sc: &mut Scratch,
+        law: F,
+    ) -> Option<usize> {
+        let n = self.layout.n;
+        let nf = self.layout.n_free();
+        let first = self.layout.first_free;
+        sc.u[first..first + nf].copy_from_slice(&y[..nf]);
+        sc.v[first..first + nf].copy_from_slice(&y[nf..2 * nf]);
         if let Some(p) = self.layout.prescribed {
             let (u, v) = self.prescribed_motion(p, t);
             sc.u[p] = u;
             sc.v[p] = v;
         }
-        for s in 0..self.layout.n {
-            let fv = self.landscapes[s].force_volume(sc.u[s]);
+        for s in 0..n {
+            let fv = law(s, sc.u[s]);
             sc.force[s] = fv.force;
             sc.dv[s] = fv.dv - self.dv0[s];
             sc.dv_slope[s] = fv.dv_slope;
         }
-        let n = self.layout.n;
+        let (p_atm, v0) = (self.p_atm, self.v0);
         let mut collapsed = None;
-        for (tube, kind) in self.layout.tubes.iter().enumerate() {
-            sc.dp[tube] = match kind {
+        // interior tubes are always enclosed
+        for tube in 1..n {
+            let v = v0 + sc.dv[tube] - sc.dv[tube - 1];
+            sc.volume[tube] = v;
+            if v <= 0.0 {
+                collapsed = Some(tube);
+            }
+            sc.dp[tube] = gas::gauge_pressure(p_atm, v0, v);
+        }
+        for tube in [0, n] {
+            sc.dp[tube] = match self.layout.tubes[tube] {
                 TubeKind::Enclosed => {
                     let right = if tube < n { sc.dv[tube] } else { 0.0 };
                     let left = if tube >= 1 { sc.dv[tube - 1] } else { 0.0 };
-                    let v = self.v0 + right - left;
+                    let v = v0 + right - left;
                     sc.volume[tube] = v;
                     if v <= 0.0 {
                         collapsed = Some(tube);
                     }
-                    gas::gauge_pressure(self.p_atm, self.v0, v)
+                    gas::gauge_pressure(p_atm, v0, v)
                 }
                 TubeKind::Vented | TubeKind::Unused => 0.0,
                 TubeKind::Driven => dp_in,
@@ -314,18 +365,36 @@ impl ode::OdeSystem for ChainSystem {
             return;
         }
         let nf = m.layout.n_free();
+        let first = m.layout.first_free;
         let (du, rest) = dydt.split_at_mut(nf);
         let (dv, quad) = rest.split_at_mut(nf);
+        du.copy_from_slice(&y[nf..2 * nf]);
         let mut diss = 0.0;
         let mut nc = 0.0;
-        for (k, &s) in m.layout.free.iter().enumerate() {
-            let v = sc.v[s];
-            let dpd = sc.dp[s] - sc.dp[s + 1];
-            let c = m.coupling_factor(sc, s);
-            du[k] = v;
-            dv[k] = (c * dpd - m.damping[s] * v - sc.force[s]) / m.mass[s];
-            diss += m.damping[s] * v * v;
-            nc += v * (c - sc.dv_slope[s]) * dpd;
+        let v = &sc.v[first..first + nf];
+        let force = &sc.force[first..first + nf];
+        let slope = &sc.dv_slope[first..first + nf];
+        let left = &sc.dp[first..first + nf];
+        let right = &sc.dp[first + 1..first + nf + 1];
+        let damping = &m.damping[first..first + nf];
+        let inv_mass = &m.inv_mass[first..first + nf];
+        match m.coupling {
+            Coupling::Paper => {
+                let a = m.area;
+                for k in 0..nf {
+                    let dpd = left[k] - right[k];
+                    dv[k] = (a * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
+                    diss += damping[k] * v[k] * v[k];
+                    nc += v[k] * (a - slope[k]) * dpd;
+                }
+            }
+            Coupling::Work => {
+                for k in 0..nf {
+                    let dpd = left[k] - right[k];
+                    dv[k] = (slope[k] * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
+                    diss += damping[k] * v[k] * v[k];
+                }
+            }
         }
         if self.quadratures {
             quad[0] = diss;

@@ -233,6 +233,11 @@ struct End {
 /// An interpolated landscape table.
 #[derive(Debug, Clone)]
 pub struct Table {
+    /// per interval `[x_i, U'_1, U'_2, U'_3, dV_0, dV_1, dV_2, dV_3]`: the
+    /// force and volume polynomials packed in one cache line (hot path)
+    packed: Vec<[f64; 8]>,
+    /// `Some(1/dx)` on a uniform grid (O(1) interval look-up)
+    inv_dx: Option<f64>,
     energy: PiecewiseCubic,
     dv: PiecewiseCubic,
     lo: End,
@@ -291,7 +296,22 @@ impl Table {
             .map(|&u| energy.deriv12(u).1.abs())
             .fold(0.0, f64::max);
         let kappa = 50.0 * s_max.max(f64::MIN_POSITIVE) / span;
+        let packed = (0..n - 1)
+            .map(|i| {
+                let [_, c1, c2, c3] = energy.coefficients(i);
+                let [d0, d1, d2, d3] = dv.coefficients(i);
+                [data.u[i], c1, 2.0 * c2, 3.0 * c3, d0, d1, d2, d3]
+            })
+            .collect();
+        let dx0 = span / (n - 1) as f64;
+        let uniform = data
+            .u
+            .iter()
+            .enumerate()
+            .all(|(i, &x)| (x - (data.u[0] + i as f64 * dx0)).abs() <= 1e-12 * span);
         Ok(Table {
+            packed,
+            inv_dx: uniform.then(|| 1.0 / dx0),
             energy,
             dv,
             lo,
@@ -368,19 +388,21 @@ impl Table {
         if u < self.lo.u || u > self.hi.u {
             let (_, f, _) = self.energy3(u);
             let (v, v1) = self.dv2(u);
-            (f, v, v1)
-        } else {
-            // one interval search for both interpolants (same nodes)
-            let i = self.energy.interval(u);
-            let t = u - self.energy.nodes()[i];
-            let [_, c1, c2, c3] = self.energy.coefficients(i);
-            let [d0, d1, d2, d3] = self.dv.coefficients(i);
-            (
-                c1 + t * (2.0 * c2 + t * 3.0 * c3),
-                d0 + t * (d1 + t * (d2 + t * d3)),
-                d1 + t * (2.0 * d2 + t * 3.0 * d3),
-            )
+            return (f, v, v1);
         }
+        let last = self.packed.len() - 1;
+        let i = match self.inv_dx {
+            // u >= x_0 here, so the cast is of a non-negative number
+            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
+            None => self.energy.interval(u),
+        };
+        let [x, f1, f2, f3, d0, d1, d2, d3] = self.packed[i];
+        let t = u - x;
+        (
+            f1 + t * (f2 + t * f3),
+            d0 + t * (d1 + t * (d2 + t * d3)),
+            d1 + t * (2.0 * d2 + t * 3.0 * d3),
+        )
     }
 }
 
@@ -465,7 +487,7 @@ mod tests {
             // quartic on 61 nodes: a cubic spline is accurate, not exact
             assert_relative_eq!(f, exact_f, epsilon = 2e-3 * ks * h);
             let (f2, v, v1) = t.force_and_volume(u);
-            assert_eq!(f, f2);
+            assert_relative_eq!(f, f2, max_relative = 1e-13, epsilon = 1e-15);
             assert_relative_eq!(v, 1.1e-3 * u, epsilon = 1e-15);
             assert_relative_eq!(v1, 1.1e-3, epsilon = 1e-12);
         }
@@ -497,6 +519,34 @@ mod tests {
                 let h = 1e-7;
                 let fd = (t.energy3(u + h).0 - t.energy3(u - h).0) / (2.0 * h);
                 assert_relative_eq!(t.energy3(u).1, fd, max_relative = 1e-6, epsilon = 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn packed_fast_path_agrees_with_the_splines() {
+        for warp in [false, true] {
+            let mut text = quartic_csv(61);
+            if warp {
+                // a non-uniform grid: perturb one node
+                let mut lines: Vec<String> = text.lines().map(String::from).collect();
+                let cols: Vec<f64> = lines[20].split(',').map(|x| x.parse().unwrap()).collect();
+                lines[20] = format!("{},{},{}", cols[0] + 1e-5, cols[1], cols[2]);
+                text = lines.join("\n");
+            }
+            let d = TableData::from_csv_str(&text, "q").unwrap();
+            let t = Table::new(d, Interpolation::Spline, "q").unwrap();
+            assert_eq!(t.inv_dx.is_some(), !warp);
+            let (lo, hi) = t.range();
+            for k in 0..=1000 {
+                let u = lo + (hi - lo) * k as f64 / 1000.0;
+                let (f, v, v1) = t.force_and_volume(u);
+                let (_, f_ref, _) = t.energy.eval3(u);
+                let (v_ref, v1_ref) = t.dv.eval2(u);
+                let scale = 1e-12 * (1.0 + f_ref.abs());
+                assert!((f - f_ref).abs() <= scale, "u={u}: {f} vs {f_ref}");
+                assert!((v - v_ref).abs() <= 1e-12 * (1e-6 + v_ref.abs()));
+                assert!((v1 - v1_ref).abs() <= 1e-12 * (1e-3 + v1_ref.abs()));
             }
         }
     }
