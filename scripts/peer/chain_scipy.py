@@ -209,7 +209,8 @@ class TableLandscape:
 def read_table(path: str):
     try:
         with open(path, newline="") as fh:
-            rows = list(csv.reader(fh))
+            # '#' lines are comments / metadata (the shellwave table schema)
+            rows = list(csv.reader(l for l in fh if l.strip() and not l.lstrip().startswith('#')))
     except OSError as exc:
         raise ValueError(f"cannot read landscape table {path!r}: {exc}") from None
     rows = [r for r in rows if r and any(c.strip() for c in r)]

@@ -35,7 +35,12 @@ mod tests {
             let v = f * v0;
             let h = 1e-6 * v0;
             let fd = (energy(p, v0, v + h) - energy(p, v0, v - h)) / (2.0 * h);
-            assert_relative_eq!(fd, -gauge_pressure(p, v0, v), max_relative = 1e-6, epsilon = 1e-6);
+            assert_relative_eq!(
+                fd,
+                -gauge_pressure(p, v0, v),
+                max_relative = 1e-6,
+                epsilon = 1e-6
+            );
         }
         assert_eq!(energy(p, v0, v0), 0.0);
         assert_eq!(gauge_pressure(p, v0, v0), 0.0);

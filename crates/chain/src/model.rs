@@ -131,7 +131,11 @@ impl Model {
             .zip(&u0)
             .map(|(l, &u)| l.swept_volume(u))
             .collect();
-        let energy0 = landscapes.iter().zip(&u0).map(|(l, &u)| l.energy(u)).collect();
+        let energy0 = landscapes
+            .iter()
+            .zip(&u0)
+            .map(|(l, &u)| l.energy(u))
+            .collect();
         let homogeneous = landscapes.iter().all(|l| Arc::ptr_eq(l, &landscapes[0]));
         Model {
             layout,
@@ -300,7 +304,9 @@ impl Model {
                 // the prescribed shell compresses its enclosed neighbour tube
                 match self.direction {
                     // tube p+1 = V0 + dV(u_{p+1}) - dV(u_p): dE/dt = dp dV' u_p'
-                    Direction::Forward if p < n && self.layout.tubes[p + 1] == TubeKind::Enclosed => {
+                    Direction::Forward
+                        if p < n && self.layout.tubes[p + 1] == TubeKind::Enclosed =>
+                    {
                         sc.dp[p + 1] * sc.dv_slope[p] * sc.v[p]
                     }
                     // tube p = V0 + dV(u_p) - dV(u_{p-1}): dE/dt = -dp dV' u_p'

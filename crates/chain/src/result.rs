@@ -93,6 +93,8 @@ pub struct ChainResult {
     pub excitation: Excitation,
     /// landscapes used (labels)
     pub landscapes: Vec<String>,
+    /// per shell: index into `landscapes`
+    pub landscape_of_shell: Vec<usize>,
     /// whether any landscape is an analytic stand-in
     pub stand_in: bool,
     /// H of each shell, m

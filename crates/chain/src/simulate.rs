@@ -92,7 +92,11 @@ pub fn validate(sc: &Scenario) -> Result<(), ChainError> {
             ));
         }
         if init.u.iter().chain(&init.v).any(|x| !x.is_finite()) {
-            return Err(invalid("initial", "non-finite", "all values must be finite"));
+            return Err(invalid(
+                "initial",
+                "non-finite",
+                "all values must be finite",
+            ));
         }
     }
     Ok(())
@@ -467,6 +471,16 @@ fn finish(
         direction: sc.direction,
         coupling: sc.coupling,
         excitation: sc.excitation,
+        landscape_of_shell: model
+            .landscapes
+            .iter()
+            .map(|l| {
+                unique_labels(model)
+                    .iter()
+                    .position(|u| u.0 == l.label)
+                    .unwrap_or(0)
+            })
+            .collect(),
         landscapes: unique_labels(model).into_iter().map(|l| l.0).collect(),
         stand_in: unique_labels(model).iter().any(|l| l.1),
         half_travel_m: model.landscapes.iter().map(|l| l.half_travel()).collect(),

@@ -1,13 +1,19 @@
 //! Scenario builders shared by tests, benchmarks and examples.
 
-use crate::params::{Coupling, Direction, Excitation, Outlet, Scenario, Shell, Solver, Tubes, P_ATM};
+use crate::params::{
+    Coupling, Direction, Excitation, Outlet, Scenario, Shell, Solver, Tubes, P_ATM,
+};
 use landscape::{Landscape, Law, Quartic};
 use std::sync::Arc;
 
 /// The analytic stand-in shell: quartic `k_s = 250 N/m`, `H = 15 mm`,
 /// `a = 1.1e-3 m^2`.
 pub fn standin_quartic() -> Arc<Landscape> {
-    let q = Quartic { ks: 250.0, h: 0.015, a: 1.1e-3 };
+    let q = Quartic {
+        ks: 250.0,
+        h: 0.015,
+        a: 1.1e-3,
+    };
     match Landscape::new(Law::Quartic(q), "quartic:ks=250,h=0.015,a=1.1e-3") {
         Ok(l) => Arc::new(l),
         Err(e) => unreachable!("the stand-in quartic is valid: {e}"),

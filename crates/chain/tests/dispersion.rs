@@ -12,7 +12,9 @@ use std::f64::consts::PI;
 /// for a standing mode started at rest), by cubic interpolation of the
 /// output grid.
 fn quarter_period(t: &[f64], u: &[f64]) -> f64 {
-    let k = (1..u.len()).find(|&k| u[k - 1] > 0.0 && u[k] <= 0.0).unwrap();
+    let k = (1..u.len())
+        .find(|&k| u[k - 1] > 0.0 && u[k] <= 0.0)
+        .unwrap();
     // secant refinement on a local cubic through 4 points
     let (i0, i1) = (k.saturating_sub(2), (k + 1).min(u.len() - 1));
     let ts = &t[i0..=i1];
@@ -42,7 +44,13 @@ fn quarter_period(t: &[f64], u: &[f64]) -> f64 {
     0.5 * (lo + hi)
 }
 
-fn measured_omega(n: usize, coupling: Coupling, outlet: Outlet, mode: &dyn Fn(usize) -> f64, probe: usize) -> f64 {
+fn measured_omega(
+    n: usize,
+    coupling: Coupling,
+    outlet: Outlet,
+    mode: &dyn Fn(usize) -> f64,
+    probe: usize,
+) -> f64 {
     let mut sc = published(n, standin_quartic(), Direction::Forward);
     sc.coupling = coupling;
     sc.outlet = outlet;
@@ -84,11 +92,18 @@ fn standing_modes_follow_the_linear_dispersion_relation() {
             let probe = (0..n)
                 .max_by(|&x, &y| mode(x).abs().total_cmp(&mode(y).abs()))
                 .unwrap();
-            let probe = if mode(probe) > 0.0 { probe } else { (0..n).find(|&j| mode(j) > 0.5).unwrap() };
+            let probe = if mode(probe) > 0.0 {
+                probe
+            } else {
+                (0..n).find(|&j| mode(j) > 0.5).unwrap()
+            };
             let w = measured_omega(n, coupling, Outlet::Sealed, &mode, probe);
             let w_theory = ((2.0 * ks + 4.0 * k * (qn / 2.0).sin().powi(2)) / m).sqrt();
             let rel = (w - w_theory).abs() / w_theory;
-            assert!(rel < 1e-5, "{coupling:?} q={q}: omega {w} vs {w_theory} ({rel:e})");
+            assert!(
+                rel < 1e-5,
+                "{coupling:?} q={q}: omega {w} vs {w_theory} ({rel:e})"
+            );
         }
         // vented ends: free ends, modes cos((j+1/2) q pi/N),
         // omega^2 = (U''(0) + 4 k sin^2(q pi/(2N)))/m
@@ -98,7 +113,10 @@ fn standing_modes_follow_the_linear_dispersion_relation() {
         let w = measured_omega(n, coupling, Outlet::Vented, &mode, 0);
         let w_theory = ((2.0 * ks + 4.0 * k * (qn / 2.0).sin().powi(2)) / m).sqrt();
         let rel = (w - w_theory).abs() / w_theory;
-        assert!(rel < 1e-5, "{coupling:?} vented: omega {w} vs {w_theory} ({rel:e})");
+        assert!(
+            rel < 1e-5,
+            "{coupling:?} vented: omega {w} vs {w_theory} ({rel:e})"
+        );
         // the coupling restores: a higher wavenumber oscillates faster
         assert!(k > 0.0);
     }

@@ -25,7 +25,11 @@ fn work_coupling_conserves_energy_over_many_steps() {
     sc.solver.rtol = 1e-10;
     sc.solver.atol = 1e-13;
     let r = simulate(&sc).unwrap();
-    assert!(r.stats.accepted_steps >= 10_000, "{} steps", r.stats.accepted_steps);
+    assert!(
+        r.stats.accepted_steps >= 10_000,
+        "{} steps",
+        r.stats.accepted_steps
+    );
     let e = r.energy;
     assert_eq!(e.dissipated_j, 0.0);
     assert_eq!(e.input_j, 0.0);
@@ -36,7 +40,10 @@ fn work_coupling_conserves_energy_over_many_steps() {
         .iter()
         .map(|h| (h.total_j - e0).abs() / e0)
         .fold(0.0, f64::max);
-    println!("{} steps, relative energy drift {drift:e}", r.stats.accepted_steps);
+    println!(
+        "{} steps, relative energy drift {drift:e}",
+        r.stats.accepted_steps
+    );
     assert!(drift < 2e-8, "relative energy drift {drift:e}");
     assert!(e.balance_error < 2e-8, "{}", e.balance_error);
     // the kick actually did something: energy moved into the gas and shells
@@ -56,7 +63,11 @@ fn budget_closes_with_damping_drive_and_paper_coupling() {
             let e = r.energy;
             assert!(e.input_j > 0.0, "{coupling:?}: input {}", e.input_j);
             assert!(e.dissipated_j > 0.0);
-            assert!(e.balance_error < 1e-7, "{coupling:?} {direction:?}: {}", e.balance_error);
+            assert!(
+                e.balance_error < 1e-7,
+                "{coupling:?} {direction:?}: {}",
+                e.balance_error
+            );
             match coupling {
                 Coupling::Work => assert_eq!(e.nonconservative_j, 0.0),
                 Coupling::Paper => assert!(e.nonconservative_j.abs() > 1e-3 * e.input_j),

@@ -64,9 +64,21 @@ fn args_for(sc: &Scenario, landscape_arg: &[String]) -> Vec<String> {
     ];
     match sc.excitation {
         Excitation::Tanh { f, t0 } => a.extend(
-            ["--excite", "tanh", "--f", &f.to_string(), "--t0", &t0.to_string()].map(String::from),
+            [
+                "--excite",
+                "tanh",
+                "--f",
+                &f.to_string(),
+                "--t0",
+                &t0.to_string(),
+            ]
+            .map(String::from),
         ),
-        Excitation::Pressure { dp, start, duration } => a.extend(
+        Excitation::Pressure {
+            dp,
+            start,
+            duration,
+        } => a.extend(
             [
                 "--excite",
                 "pressure",
@@ -87,8 +99,15 @@ fn args_for(sc: &Scenario, landscape_arg: &[String]) -> Vec<String> {
 
 fn compare(name: &str, sc: &Scenario, landscape_arg: &[String]) {
     let ours = simulate(sc).unwrap();
-    let out = Command::new("python3").args(args_for(sc, landscape_arg)).output().unwrap();
-    assert!(out.status.success(), "{name}: scipy script failed: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new("python3")
+        .args(args_for(sc, landscape_arg))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{name}: scipy script failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let theirs = v["arrival_times_s"].as_array().unwrap();
     assert_eq!(theirs.len(), ours.n);
@@ -115,22 +134,41 @@ fn arrival_times_match_scipy_dop853() {
         eprintln!("SKIPPED arrival_times_match_scipy_dop853: {why}");
         return;
     }
-    let quartic = vec!["--landscape".to_string(), "quartic:ks=250,h=0.015,a=0.0011".to_string()];
+    let quartic = vec![
+        "--landscape".to_string(),
+        "quartic:ks=250,h=0.015,a=0.0011".to_string(),
+    ];
     let tight = |mut sc: Scenario| {
         sc.solver.rtol = 1e-10;
         sc.solver.atol = 1e-13;
         sc.solver.t_end = 0.6;
         sc
     };
-    compare("n10 forward tanh", &tight(published(10, standin_quartic(), Direction::Forward)), &quartic);
-    compare("n10 backward tanh", &tight(published(10, standin_quartic(), Direction::Backward)), &quartic);
+    compare(
+        "n10 forward tanh",
+        &tight(published(10, standin_quartic(), Direction::Forward)),
+        &quartic,
+    );
+    compare(
+        "n10 backward tanh",
+        &tight(published(10, standin_quartic(), Direction::Backward)),
+        &quartic,
+    );
     let mut sc = tight(published(10, standin_quartic(), Direction::Forward));
-    sc.excitation = Excitation::Pressure { dp: 68_947.57, start: 0.0, duration: 0.1 };
+    sc.excitation = Excitation::Pressure {
+        dp: 68_947.57,
+        start: 0.0,
+        duration: 0.1,
+    };
     compare("n10 forward 10 psi", &sc, &quartic);
     let mut sc = tight(published(12, standin_quartic(), Direction::Backward));
     sc.coupling = Coupling::Work;
     sc.outlet = Outlet::Sealed;
-    sc.excitation = Excitation::Pressure { dp: 103_421.4, start: 0.01, duration: 0.1 };
+    sc.excitation = Excitation::Pressure {
+        dp: 103_421.4,
+        start: 0.01,
+        duration: 0.1,
+    };
     compare("n12 backward 15 psi work sealed", &sc, &quartic);
 
     // a tabulated landscape, identical interpolant (not-a-knot splines)

@@ -29,7 +29,10 @@ fn check(excitation: Excitation, outlet: Outlet, n: usize) {
             other => panic!("shell {}: {other:?}", j + 1),
         }
     }
-    assert!(compared >= 3, "the wave must travel for the test to mean something");
+    assert!(
+        compared >= 3,
+        "the wave must travel for the test to mean something"
+    );
 }
 
 #[test]

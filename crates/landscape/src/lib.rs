@@ -302,9 +302,11 @@ impl Landscape {
             why,
         };
         let (kind, rest) = spec.split_once(':').ok_or_else(|| {
-            bad("expected 'builtin:NAME', 'file:PATH.csv', 'quartic:ks=..,h=..,a=..' \
+            bad(
+                "expected 'builtin:NAME', 'file:PATH.csv', 'quartic:ks=..,h=..,a=..' \
                  or 'biased:ks=..,h=..,a=..,release=..,polarity=forward|backward'"
-                .into())
+                    .into(),
+            )
         })?;
         match kind.trim() {
             "builtin" => builtin::lookup(rest.trim(), interpolation),
@@ -361,7 +363,11 @@ impl Landscape {
                     let pol = kv.get("polarity").map(String::as_str).unwrap_or("forward");
                     let polarity = Polarity::parse(pol)
                         .ok_or_else(|| bad(format!("polarity '{pol}' is not forward|backward")))?;
-                    Law::Biased(Biased::new(q, need("release", Dimension::Energy)?, polarity)?)
+                    Law::Biased(Biased::new(
+                        q,
+                        need("release", Dimension::Energy)?,
+                        polarity,
+                    )?)
                 };
                 let land = Landscape::new(law, spec)?;
                 match get("m", Dimension::Mass)? {
@@ -409,7 +415,11 @@ mod tests {
         assert_relative_eq!(l.half_travel(), 0.015);
         assert_eq!(l.stable_states(), (0.0, 0.03));
         assert_relative_eq!(l.mass.unwrap(), 0.03);
-        assert_relative_eq!(l.barrier_energy(), 250.0 * 0.015 * 0.015 / 4.0, max_relative = 1e-12);
+        assert_relative_eq!(
+            l.barrier_energy(),
+            250.0 * 0.015 * 0.015 / 4.0,
+            max_relative = 1e-12
+        );
         assert_relative_eq!(l.swept_volume_slope(0.01), 1.1e-3);
     }
 
@@ -424,7 +434,10 @@ mod tests {
             ("file:/definitely/not/here.csv", "/definitely/not/here.csv"),
             ("cubic:ks=1", "unknown landscape kind"),
             ("nonsense", "expected"),
-            ("biased:ks=250,h=15mm,a=1e-3,release=1mJ,polarity=up", "polarity 'up'"),
+            (
+                "biased:ks=250,h=15mm,a=1e-3,release=1mJ,polarity=up",
+                "polarity 'up'",
+            ),
         ];
         for (spec, needle) in cases {
             let e = Landscape::from_spec(spec, None, Interpolation::Spline).unwrap_err();
@@ -434,8 +447,12 @@ mod tests {
 
     #[test]
     fn table_stable_states_and_barrier() {
-        let q = Landscape::from_spec("quartic:ks=250,h=0.015,a=1.1e-3", None, Interpolation::Spline)
-            .unwrap();
+        let q = Landscape::from_spec(
+            "quartic:ks=250,h=0.015,a=1.1e-3",
+            None,
+            Interpolation::Spline,
+        )
+        .unwrap();
         let t = Landscape::from_table(q.sample(-0.0075, 0.0375, 91), Interpolation::Spline, "t")
             .unwrap();
         let (a, b) = t.stable_states();

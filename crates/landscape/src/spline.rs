@@ -357,7 +357,11 @@ mod tests {
         for i in 1..x.len() - 1 {
             let [c0, c1, c2, _] = p.coefficients(i - 1);
             let h = x[i] - x[i - 1];
-            assert_relative_eq!(c0 + c1 * h + c2 * h * h, p.coefficients(i)[0], epsilon = 1e-14);
+            assert_relative_eq!(
+                c0 + c1 * h + c2 * h * h,
+                p.coefficients(i)[0],
+                epsilon = 1e-14
+            );
         }
         // trapezoid rule is exact for the integral of a linear interpolant
         let trap: f64 = (0..x.len() - 1)

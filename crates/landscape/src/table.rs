@@ -210,7 +210,10 @@ impl TableData {
             None => {
                 s.push_str("u_pole_m,U_J,dV_m3\n");
                 for i in 0..self.u.len() {
-                    s.push_str(&format!("{:e},{:e},{:e}\n", self.u[i], self.energy[i], self.dv[i]));
+                    s.push_str(&format!(
+                        "{:e},{:e},{:e}\n",
+                        self.u[i], self.energy[i], self.dv[i]
+                    ));
                 }
             }
         }
@@ -443,7 +446,10 @@ mod tests {
         lines[6] = lines[5].clone();
         let e = TableData::from_csv_str(&lines.join("\n"), "t.csv").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("line 7") && msg.contains("strictly increasing"), "{msg}");
+        assert!(
+            msg.contains("line 7") && msg.contains("strictly increasing"),
+            "{msg}"
+        );
 
         let mut lines: Vec<String> = quartic_csv(12).lines().map(String::from).collect();
         lines[4] = "0.001,NaN,0.0".into();
@@ -457,7 +463,10 @@ mod tests {
         let msg = TableData::from_csv_str(&lines.join("\n"), "t.csv")
             .unwrap_err()
             .to_string();
-        assert!(msg.contains("line 4") && msg.contains("not a number"), "{msg}");
+        assert!(
+            msg.contains("line 4") && msg.contains("not a number"),
+            "{msg}"
+        );
 
         let msg = TableData::from_csv_str("u_pole_m,U_J\n0,0\n", "t.csv")
             .unwrap_err()

@@ -10,7 +10,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "shellwave", version, about = "Bistable shells and transition waves in arrays of them")]
+#[command(
+    name = "shellwave",
+    version,
+    about = "Bistable shells and transition waves in arrays of them"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,

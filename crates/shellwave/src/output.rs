@@ -11,7 +11,8 @@ fn opt(x: Option<f64>) -> String {
 
 /// `arrivals.csv`: one row per shell.
 pub fn write_arrivals(r: &ChainResult, path: &Path) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record([
         "shell",
         "arrival_time_s",
@@ -38,7 +39,8 @@ pub fn write_arrivals(r: &ChainResult, path: &Path) -> Result<()> {
 
 /// `energy.csv`: the energy budget over time.
 pub fn write_energy(r: &ChainResult, path: &Path) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     for rec in &r.energy_history {
         w.serialize(rec)?;
     }
@@ -49,7 +51,8 @@ pub fn write_energy(r: &ChainResult, path: &Path) -> Result<()> {
 /// `series.csv`: `t_s, u_1_m, ..., u_N_m` on the output grid.
 pub fn write_series(r: &ChainResult, path: &Path) -> Result<()> {
     let Some(s) = &r.series else { return Ok(()) };
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut header = vec!["t_s".to_string()];
     header.extend((1..=r.n).map(|j| format!("u_{j}_m")));
     w.write_record(&header)?;

@@ -24,21 +24,63 @@ use units::Dimension;
 
 /// The scenario files shipped with shellwave: (stem, contents).
 pub const BUILTIN: &[(&str, &str)] = &[
-    ("n10-forward", include_str!("../../../scenarios/n10-forward.toml")),
-    ("n10-backward", include_str!("../../../scenarios/n10-backward.toml")),
-    ("n12-forward", include_str!("../../../scenarios/n12-forward.toml")),
+    (
+        "n10-forward",
+        include_str!("../../../scenarios/n10-forward.toml"),
+    ),
+    (
+        "n10-backward",
+        include_str!("../../../scenarios/n10-backward.toml"),
+    ),
+    (
+        "n12-forward",
+        include_str!("../../../scenarios/n12-forward.toml"),
+    ),
     ("n10-lt22", include_str!("../../../scenarios/n10-lt22.toml")),
-    ("n10-172kpa", include_str!("../../../scenarios/n10-172kpa.toml")),
-    ("p10psi-forward", include_str!("../../../scenarios/p10psi-forward.toml")),
-    ("p10psi-backward", include_str!("../../../scenarios/p10psi-backward.toml")),
-    ("p15psi-forward", include_str!("../../../scenarios/p15psi-forward.toml")),
-    ("p15psi-backward", include_str!("../../../scenarios/p15psi-backward.toml")),
-    ("p20psi-forward", include_str!("../../../scenarios/p20psi-forward.toml")),
-    ("p20psi-backward", include_str!("../../../scenarios/p20psi-backward.toml")),
-    ("p25psi-forward", include_str!("../../../scenarios/p25psi-forward.toml")),
-    ("p25psi-backward", include_str!("../../../scenarios/p25psi-backward.toml")),
-    ("tunable-12p1-forward", include_str!("../../../scenarios/tunable-12p1-forward.toml")),
-    ("tunable-12p1-backward", include_str!("../../../scenarios/tunable-12p1-backward.toml")),
+    (
+        "n10-172kpa",
+        include_str!("../../../scenarios/n10-172kpa.toml"),
+    ),
+    (
+        "p10psi-forward",
+        include_str!("../../../scenarios/p10psi-forward.toml"),
+    ),
+    (
+        "p10psi-backward",
+        include_str!("../../../scenarios/p10psi-backward.toml"),
+    ),
+    (
+        "p15psi-forward",
+        include_str!("../../../scenarios/p15psi-forward.toml"),
+    ),
+    (
+        "p15psi-backward",
+        include_str!("../../../scenarios/p15psi-backward.toml"),
+    ),
+    (
+        "p20psi-forward",
+        include_str!("../../../scenarios/p20psi-forward.toml"),
+    ),
+    (
+        "p20psi-backward",
+        include_str!("../../../scenarios/p20psi-backward.toml"),
+    ),
+    (
+        "p25psi-forward",
+        include_str!("../../../scenarios/p25psi-forward.toml"),
+    ),
+    (
+        "p25psi-backward",
+        include_str!("../../../scenarios/p25psi-backward.toml"),
+    ),
+    (
+        "tunable-12p1-forward",
+        include_str!("../../../scenarios/tunable-12p1-forward.toml"),
+    ),
+    (
+        "tunable-12p1-backward",
+        include_str!("../../../scenarios/tunable-12p1-backward.toml"),
+    ),
 ];
 
 /// The scenario `shellwave chain` runs with no arguments.
@@ -299,12 +341,9 @@ impl ScenarioFile {
         }
         for t in &o.tunable {
             let mut parts = t.splitn(3, ':');
-            let pos: usize = parts
-                .next()
-                .unwrap_or("")
-                .trim()
-                .parse()
-                .map_err(|_| anyhow!("--tunable '{t}': expected POSITION[:POLARITY][:LANDSCAPE]"))?;
+            let pos: usize = parts.next().unwrap_or("").trim().parse().map_err(|_| {
+                anyhow!("--tunable '{t}': expected POSITION[:POLARITY][:LANDSCAPE]")
+            })?;
             let polarity = parts.next().map(str::to_string);
             let landscape = Some(
                 parts
@@ -344,9 +383,8 @@ impl ScenarioFile {
         };
         let spec = a.landscape.as_deref().unwrap_or("builtin:default");
         let base = self.base_dir.as_deref();
-        let land = Arc::new(
-            Landscape::from_spec(spec, base, interp).with_context(|| at("landscape"))?,
-        );
+        let land =
+            Arc::new(Landscape::from_spec(spec, base, interp).with_context(|| at("landscape"))?);
         let mass = match &a.mass {
             Some(v) => v.si(&at("mass"), Dimension::Mass)?,
             None => land.mass.unwrap_or(0.03),
@@ -379,7 +417,12 @@ impl ScenarioFile {
                 t0: q(&d.t0, dt("t0"), Dimension::Time, 0.136)?,
             },
             Some("pressure") => Excitation::Pressure {
-                dp: q(&d.dp, dt("dp"), Dimension::Pressure, units::parse("10 psi", Dimension::Pressure)?)?,
+                dp: q(
+                    &d.dp,
+                    dt("dp"),
+                    Dimension::Pressure,
+                    units::parse("10 psi", Dimension::Pressure)?,
+                )?,
                 start: q(&d.pulse_start, dt("pulse_start"), Dimension::Time, 0.0)?,
                 duration: q(&d.pulse, dt("pulse"), Dimension::Time, 0.1)?,
             },
@@ -417,7 +460,8 @@ impl ScenarioFile {
             }
             let slot = &mut shells[sh.position - 1];
             if let Some(spec) = &sh.landscape {
-                let l = Landscape::from_spec(spec, base, interp).with_context(|| field("landscape"))?;
+                let l =
+                    Landscape::from_spec(spec, base, interp).with_context(|| field("landscape"))?;
                 let pol = match sh.polarity.as_deref() {
                     None => None,
                     Some("face") => Some(match direction {
@@ -425,7 +469,10 @@ impl ScenarioFile {
                         Direction::Backward => Polarity::Backward,
                     }),
                     Some(p) => Some(Polarity::parse(p).ok_or_else(|| {
-                        anyhow!("{}: '{p}' is not face | forward | backward", field("polarity"))
+                        anyhow!(
+                            "{}: '{p}' is not face | forward | backward",
+                            field("polarity")
+                        )
                     })?),
                 };
                 let l = match pol {
@@ -503,14 +550,62 @@ mod tests {
     #[test]
     fn bad_input_names_the_field() {
         let cases = [
-            (Overrides { n: Some(0), ..Default::default() }, "n = 0"),
-            (Overrides { lt: Some("-3 mm".into()), ..Default::default() }, "'lt'"),
-            (Overrides { m: Some("30 furlongs".into()), ..Default::default() }, "furlongs"),
-            (Overrides { beta: Some("NaN".into()), ..Default::default() }, "beta"),
-            (Overrides { landscape: Some("builtin:nope".into()), ..Default::default() }, "nope"),
-            (Overrides { landscape: Some("file:/no/such.csv".into()), ..Default::default() }, "/no/such.csv"),
-            (Overrides { from: Some("up".into()), ..Default::default() }, "from"),
-            (Overrides { tunable: vec!["99".into()], ..Default::default() }, "position 99"),
+            (
+                Overrides {
+                    n: Some(0),
+                    ..Default::default()
+                },
+                "n = 0",
+            ),
+            (
+                Overrides {
+                    lt: Some("-3 mm".into()),
+                    ..Default::default()
+                },
+                "'lt'",
+            ),
+            (
+                Overrides {
+                    m: Some("30 furlongs".into()),
+                    ..Default::default()
+                },
+                "furlongs",
+            ),
+            (
+                Overrides {
+                    beta: Some("NaN".into()),
+                    ..Default::default()
+                },
+                "beta",
+            ),
+            (
+                Overrides {
+                    landscape: Some("builtin:nope".into()),
+                    ..Default::default()
+                },
+                "nope",
+            ),
+            (
+                Overrides {
+                    landscape: Some("file:/no/such.csv".into()),
+                    ..Default::default()
+                },
+                "/no/such.csv",
+            ),
+            (
+                Overrides {
+                    from: Some("up".into()),
+                    ..Default::default()
+                },
+                "from",
+            ),
+            (
+                Overrides {
+                    tunable: vec!["99".into()],
+                    ..Default::default()
+                },
+                "position 99",
+            ),
         ];
         for (o, needle) in cases {
             let mut f = ScenarioFile::load(DEFAULT).unwrap();

@@ -21,11 +21,21 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn default_run_is_the_published_n10_case() {
     let out = shellwave(&["chain", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert_eq!(stdout.trim().lines().count(), 1, "exactly one JSON object");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    for key in ["switched", "arrival_times_s", "velocity_shells_per_s", "rhs_evaluations", "accepted_steps"] {
+    for key in [
+        "switched",
+        "arrival_times_s",
+        "velocity_shells_per_s",
+        "rhs_evaluations",
+        "accepted_steps",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     for key in ["input_J", "dissipated_J", "final_J", "balance_error"] {
@@ -43,11 +53,35 @@ fn default_run_is_the_published_n10_case() {
 #[test]
 fn out_writes_csvs_and_plots() {
     let d = tmp("out");
-    let out = shellwave(&["chain", "--n", "6", "--t-end", "0.4s", "--out", d.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for f in ["arrivals.csv", "energy.csv", "series.csv", "result.json", "waterfall.png", "waterfall.svg", "velocity.png", "velocity.svg"] {
+    let out = shellwave(&[
+        "chain",
+        "--n",
+        "6",
+        "--t-end",
+        "0.4s",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "arrivals.csv",
+        "energy.csv",
+        "series.csv",
+        "result.json",
+        "waterfall.png",
+        "waterfall.svg",
+        "velocity.png",
+        "velocity.svg",
+    ] {
         let p = d.join(f);
-        assert!(p.exists() && std::fs::metadata(&p).unwrap().len() > 100, "{f}");
+        assert!(
+            p.exists() && std::fs::metadata(&p).unwrap().len() > 100,
+            "{f}"
+        );
     }
     let arrivals = std::fs::read_to_string(d.join("arrivals.csv")).unwrap();
     assert_eq!(arrivals.lines().count(), 7);
@@ -56,11 +90,32 @@ fn out_writes_csvs_and_plots() {
 #[test]
 fn flags_with_units_override_the_scenario() {
     let out = shellwave(&[
-        "chain", "--scenario", "n10-backward", "--n", "8", "--lt", "22mm", "--m", "25 g",
-        "--beta", "1kg/s", "--landscape", "quartic:ks=250N/m,h=15mm,a=1.1e-3m2",
-        "--excite", "pressure", "--dp", "10psi", "--pulse", "100ms", "--json",
+        "chain",
+        "--scenario",
+        "n10-backward",
+        "--n",
+        "8",
+        "--lt",
+        "22mm",
+        "--m",
+        "25 g",
+        "--beta",
+        "1kg/s",
+        "--landscape",
+        "quartic:ks=250N/m,h=15mm,a=1.1e-3m2",
+        "--excite",
+        "pressure",
+        "--dp",
+        "10psi",
+        "--pulse",
+        "100ms",
+        "--json",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["arrival_times_s"].as_array().unwrap().len(), 8);
     assert_eq!(v["stand_in"], serde_json::Value::Bool(false));
@@ -80,12 +135,24 @@ fn bad_input_fails_cleanly_naming_the_problem() {
         (vec!["chain", "--lt=-28mm"], "'lt'"),
         (vec!["chain", "--m=-30g"], "'m (shell 1)'"),
         (vec!["chain", "--r", "25.4 furlongs"], "furlongs"),
-        (vec!["chain", "--dp", "10 psx", "--excite", "pressure"], "psx"),
+        (
+            vec!["chain", "--dp", "10 psx", "--excite", "pressure"],
+            "psx",
+        ),
         (vec!["chain", "--landscape", nan_spec.as_str()], "line 3"),
-        (vec!["chain", "--landscape", dec_spec.as_str()], "strictly increasing"),
-        (vec!["chain", "--landscape", "file:/no/such/file.csv"], "/no/such/file.csv"),
+        (
+            vec!["chain", "--landscape", dec_spec.as_str()],
+            "strictly increasing",
+        ),
+        (
+            vec!["chain", "--landscape", "file:/no/such/file.csv"],
+            "/no/such/file.csv",
+        ),
         (vec!["chain", "--landscape", "builtin:nonesuch"], "nonesuch"),
-        (vec!["chain", "--scenario", "/no/such/scenario.toml"], "no/such/scenario.toml"),
+        (
+            vec!["chain", "--scenario", "/no/such/scenario.toml"],
+            "no/such/scenario.toml",
+        ),
         (vec!["chain", "--excite", "laser"], "laser"),
         (vec!["chain", "--t-end", "NaN"], "t_end"),
         (vec!["figure", "fig99", "--out", "/tmp"], "fig99"),
@@ -95,6 +162,9 @@ fn bad_input_fails_cleanly_naming_the_problem() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?} should fail");
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-        assert!(err.contains(needle), "{args:?}: expected '{needle}' in: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: expected '{needle}' in: {err}"
+        );
     }
 }

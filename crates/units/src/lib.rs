@@ -261,14 +261,18 @@ pub fn parse(text: &str, dim: Dimension) -> Result<f64, UnitError> {
         lower.as_str(),
         "nan" | "inf" | "-inf" | "+inf" | "infinity" | "-infinity"
     ) {
-        return Err(UnitError::NonFinite { text: text.to_string() });
+        return Err(UnitError::NonFinite {
+            text: text.to_string(),
+        });
     }
     let (num, unit) = split_number(trimmed);
-    let value: f64 = num
-        .parse()
-        .map_err(|_| UnitError::NotANumber { text: text.to_string() })?;
+    let value: f64 = num.parse().map_err(|_| UnitError::NotANumber {
+        text: text.to_string(),
+    })?;
     if !value.is_finite() {
-        return Err(UnitError::NonFinite { text: text.to_string() });
+        return Err(UnitError::NonFinite {
+            text: text.to_string(),
+        });
     }
     let unit: String = unit
         .chars()

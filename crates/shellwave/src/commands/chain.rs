@@ -118,10 +118,17 @@ fn write_out(r: &ChainResult, dir: &std::path::Path, name: &str) -> Result<()> {
     output::write_series(r, &dir.join("series.csv"))?;
     output::write_json(r, &dir.join("result.json"))?;
     let note = figures::stand_in_note(r);
-    if let Some(w) = figures::chain::waterfall(r, &format!("{name}: u_j(t)/H{note}"), &[]) {
+    if let Some(w) = figures::chain::waterfall(
+        r,
+        &format!("{name}: u_j(t)/H{note}"),
+        &figures::chain::special_shells(r),
+    ) {
         plot::render_waterfall(&w, &dir.join("waterfall"))?;
     }
-    let fig = figures::chain::velocity(&[(name.to_string(), r)], &format!("{name}: wave velocity{note}"));
+    let fig = figures::chain::velocity(
+        &[(name.to_string(), r)],
+        &format!("{name}: wave velocity{note}"),
+    );
     plot::render(&fig, &dir.join("velocity"))?;
     Ok(())
 }

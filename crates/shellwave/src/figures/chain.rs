@@ -4,6 +4,19 @@
 use chain::{ChainResult, Direction};
 use plot::{Figure, Series, Trace, Waterfall};
 
+/// Shells whose landscape differs from the most common one (e.g. a tunable
+/// shell in an array of double shells), 0-based.
+pub fn special_shells(r: &ChainResult) -> Vec<usize> {
+    let mut count = vec![0usize; r.landscapes.len()];
+    for &i in &r.landscape_of_shell {
+        count[i] += 1;
+    }
+    let common = (0..count.len()).max_by_key(|&i| count[i]).unwrap_or(0);
+    (0..r.n)
+        .filter(|&j| r.landscape_of_shell[j] != common)
+        .collect()
+}
+
 /// Pole-displacement history of every shell, `u_j(t)/H`, stacked like the
 /// published waterfalls. `highlight`: 0-based shells to mark.
 pub fn waterfall(r: &ChainResult, title: &str, highlight: &[usize]) -> Option<Waterfall> {
@@ -29,7 +42,11 @@ pub fn waterfall(r: &ChainResult, title: &str, highlight: &[usize]) -> Option<Wa
 /// per run. The velocity between shells j and j+1 is plotted at j + 1/2 and
 /// the index counts from the launch end.
 pub fn velocity(runs: &[(String, &ChainResult)], title: &str) -> Figure {
-    let mut fig = Figure::new(title, "shell index from the launch end", "velocity (shells/s)");
+    let mut fig = Figure::new(
+        title,
+        "shell index from the launch end",
+        "velocity (shells/s)",
+    );
     for (i, (label, r)) in runs.iter().enumerate() {
         let n = r.n;
         let mut x = Vec::new();

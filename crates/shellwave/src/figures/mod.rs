@@ -7,8 +7,8 @@
 pub mod chain;
 
 use crate::scenario::ScenarioFile;
-use anyhow::{bail, Context, Result};
 use ::chain::ChainResult;
+use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -81,13 +81,22 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             let results = run_scenarios(&names, out)?;
             for (name, r) in names.iter().zip(&results) {
                 let title = format!("{name}: pole displacement u_j(t)/H{}", stand_in_note(r));
-                if let Some(w) = chain::waterfall(r, &title, &[]) {
-                    rendered(plot::render_waterfall(&w, &out.join(format!("fig8-{name}")))?, &mut files);
+                if let Some(w) = chain::waterfall(r, &title, &chain::special_shells(r)) {
+                    rendered(
+                        plot::render_waterfall(&w, &out.join(format!("fig8-{name}")))?,
+                        &mut files,
+                    );
                 }
             }
         }
         "fig9" => {
-            let names = ["n10-forward", "n10-backward", "n12-forward", "n10-172kpa", "n10-lt22"];
+            let names = [
+                "n10-forward",
+                "n10-backward",
+                "n12-forward",
+                "n10-172kpa",
+                "n10-lt22",
+            ];
             let results = run_scenarios(&names, out)?;
             let runs: Vec<(String, &ChainResult)> = names
                 .iter()
