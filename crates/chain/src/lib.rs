@@ -16,6 +16,7 @@
 pub mod error;
 pub mod gas;
 pub mod layout;
+pub mod measure;
 pub mod model;
 pub mod params;
 pub mod result;

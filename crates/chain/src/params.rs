@@ -103,7 +103,7 @@ impl Tubes {
 }
 
 /// Integration settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solver {
     /// end time, s
     pub t_end: f64,
@@ -115,6 +115,9 @@ pub struct Solver {
     pub dt_out: Option<f64>,
     /// track the energy budget at every step
     pub energy: bool,
+    /// times at which the full state (u, v of every shell) and its energy
+    /// are recorded ([`crate::result::Snapshot`]), s
+    pub snapshots: Vec<f64>,
     /// step limit
     pub max_steps: usize,
 }
@@ -127,6 +130,7 @@ impl Default for Solver {
             atol: 1e-12,
             dt_out: None,
             energy: true,
+            snapshots: Vec::new(),
             max_steps: 50_000_000,
         }
     }

@@ -71,6 +71,36 @@ pub struct Stats {
     pub wall_s: f64,
 }
 
+/// The full state at one instant, with its energy split the way the
+/// continuum model counts it (spec section 5).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Snapshot {
+    /// time, s
+    pub t: f64,
+    /// u of every shell, m
+    pub u: Vec<f64>,
+    /// u' of every shell, m/s
+    pub v: Vec<f64>,
+    /// kinetic energy of the integrated shells, J
+    pub kinetic_j: f64,
+    /// shell energy above the initial state, J
+    pub shell_j: f64,
+    /// gas energy of the enclosed tubes, J
+    pub gas_j: f64,
+    /// interaction energy: the potential of the coupling force, J — the gas
+    /// energy for the work coupling, `A/dV'(u^0)` times it for the paper
+    /// coupling (exact when dV is linear in u)
+    pub interaction_j: f64,
+}
+
+impl Snapshot {
+    /// kinetic + shell + interaction: the pulse energy `E_in` once the wave
+    /// has left the driven end.
+    pub fn pulse_energy(&self) -> f64 {
+        self.kinetic_j + self.shell_j + self.interaction_j
+    }
+}
+
 /// Pole displacements on a uniform time grid.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TimeSeries {
@@ -123,6 +153,8 @@ pub struct ChainResult {
     pub energy_history: Vec<EnergyRecord>,
     /// time series on the output grid, if requested
     pub series: Option<TimeSeries>,
+    /// states at the requested snapshot times
+    pub snapshots: Vec<Snapshot>,
     /// largest excursion outside a landscape table, m
     pub max_outside_table_m: f64,
     /// work counts

@@ -9,7 +9,7 @@
 use crate::error::{invalid, ChainError};
 use crate::model::{ChainSystem, EnergyParts, Model, Scratch, N_QUAD};
 use crate::params::{Direction, Excitation, Scenario};
-use crate::result::{ChainResult, EnergyRecord, EnergySummary, Stats, TimeSeries};
+use crate::result::{ChainResult, EnergyRecord, EnergySummary, Snapshot, Stats, TimeSeries};
 use ode::{Control, Dop853, EventFunctions, EventHit, Observer, Options, StepView};
 use std::sync::Arc;
 use std::time::Instant;
@@ -144,6 +144,9 @@ struct Recorder<'a> {
     arrivals: Vec<Option<f64>>,
     max_outside: f64,
     nonfinite_event: bool,
+    snapshot_times: Vec<f64>,
+    next_snapshot: usize,
+    snapshots: Vec<Snapshot>,
 }
 
 impl<'a> Recorder<'a> {
@@ -196,6 +199,27 @@ impl<'a> Recorder<'a> {
         self.series_t.push(t);
     }
 
+    fn take_snapshot(&mut self, t: f64, y: &[f64]) {
+        let m = self.model;
+        m.evaluate(t, y, self.dp_in, &mut self.scratch);
+        let parts = m.energy(&self.scratch);
+        let s0 = m.layout.first_free.min(m.n() - 1);
+        let a_ref = m.landscapes[s0].swept_volume_slope(m.u0[s0]);
+        let factor = match m.coupling {
+            crate::params::Coupling::Work => 1.0,
+            crate::params::Coupling::Paper => m.area / a_ref,
+        };
+        self.snapshots.push(Snapshot {
+            t,
+            u: self.scratch.u.clone(),
+            v: self.scratch.v.clone(),
+            kinetic_j: parts.kinetic,
+            shell_j: parts.shell,
+            gas_j: parts.gas,
+            interaction_j: factor * parts.gas,
+        });
+    }
+
     fn track_excursion(&mut self, y: &[f64]) {
         for (k, &s) in self.model.layout.free.iter().enumerate() {
             if let Some((lo, hi)) = self.model.landscapes[s].table_range() {
@@ -219,6 +243,16 @@ impl Observer for Recorder<'_> {
             self.sample_grid(tg, &buf);
             self.buf = buf;
             self.next_grid += 1;
+        }
+        while self.next_snapshot < self.snapshot_times.len()
+            && self.snapshot_times[self.next_snapshot] <= t
+        {
+            let ts = self.snapshot_times[self.next_snapshot];
+            let mut buf = std::mem::take(&mut self.buf);
+            step.dense().eval(ts, &mut buf);
+            self.take_snapshot(ts, &buf);
+            self.buf = buf;
+            self.next_snapshot += 1;
         }
         let y = step.y();
         if self.track_energy {
@@ -331,7 +365,26 @@ pub fn simulate(sc: &Scenario) -> Result<ChainResult, ChainError> {
         arrivals: vec![None; n],
         max_outside: 0.0,
         nonfinite_event: false,
+        snapshot_times: {
+            let mut t: Vec<f64> = sc
+                .solver
+                .snapshots
+                .iter()
+                .copied()
+                .filter(|t| t.is_finite() && *t >= 0.0 && *t <= sc.solver.t_end)
+                .collect();
+            t.sort_by(f64::total_cmp);
+            t
+        },
+        next_snapshot: 0,
+        snapshots: Vec::new(),
     };
+    while rec.next_snapshot < rec.snapshot_times.len()
+        && rec.snapshot_times[rec.next_snapshot] <= 0.0
+    {
+        rec.take_snapshot(0.0, &y);
+        rec.next_snapshot += 1;
+    }
     // the state at t = 0
     if rec.track_energy {
         let r0 = rec.record_state(0.0, &y);
@@ -372,7 +425,7 @@ fn finish(
     sc: &Scenario,
     model: &Model,
     y: &[f64],
-    rec: Recorder<'_>,
+    mut rec: Recorder<'_>,
     wall_s: f64,
     st: ode::Stats,
 ) -> ChainResult {
@@ -500,6 +553,7 @@ fn finish(
         energy,
         energy_history: rec.records,
         series,
+        snapshots: std::mem::take(&mut rec.snapshots),
         max_outside_table_m: rec.max_outside,
         stats: Stats {
             rhs_evaluations: st.rhs_evaluations,
