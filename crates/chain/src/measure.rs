@@ -95,7 +95,7 @@ pub fn front_width(u: &[f64], u_a: f64, h: f64, direction: Direction) -> Option<
             b2 += dw * r;
         }
         let det = a11 * a22 - a12 * a12;
-        if !(det.abs() > 0.0) {
+        if det == 0.0 || !det.is_finite() {
             return None;
         }
         let dxc = (a22 * b1 - a12 * b2) / det;
