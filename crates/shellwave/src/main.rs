@@ -1,10 +1,7 @@
 //! `shellwave`: bistable elastomer shells and the transition waves that run
 //! through arrays of them.
 
-mod commands;
-mod figures;
-mod output;
-mod scenario;
+use shellwave::commands;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

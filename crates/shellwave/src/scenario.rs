@@ -440,6 +440,7 @@ impl ScenarioFile {
                 None => None,
             },
             energy: true,
+            snapshots: Vec::new(),
             max_steps: s.max_steps.unwrap_or(50_000_000),
         };
         let mut shells: Vec<Shell> = (0..n)
