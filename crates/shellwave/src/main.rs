@@ -21,6 +21,8 @@ struct Cli {
 enum Command {
     /// Simulate a transition wave in an array of shells (default: the published N = 10 case)
     Chain(Box<commands::chain::ChainArgs>),
+    /// The continuum kink model: k, k_s, c0, c_s, E_min; c, w and N_stop for an input energy
+    Theory(Box<commands::theory::TheoryArgs>),
     /// Regenerate a figure of the study from simulation records
     Figure(commands::figure::FigureArgs),
 }
@@ -30,6 +32,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Chain(a)) => commands::chain::run(*a),
         Some(Command::Figure(a)) => commands::figure::run(a),
+        Some(Command::Theory(a)) => commands::theory::run(*a),
         None => {
             use clap::CommandFactory;
             let _ = Cli::command().print_help();

@@ -1,3 +1,4 @@
 //! One module per subcommand.
 pub mod chain;
 pub mod figure;
+pub mod theory;
