@@ -91,6 +91,10 @@ pub struct Snapshot {
     /// energy for the work coupling, `A/dV'(u^0)` times it for the paper
     /// coupling (exact when dV is linear in u)
     pub interaction_j: f64,
+    /// per shell: `m v^2/2 + U(u) - U(u^0)` (0 for the prescribed shell), J
+    pub shell_energy_j: Vec<f64>,
+    /// per tube 0..=N: interaction energy (0 unless enclosed), J
+    pub tube_interaction_j: Vec<f64>,
 }
 
 impl Snapshot {
@@ -98,6 +102,21 @@ impl Snapshot {
     /// has left the driven end.
     pub fn pulse_energy(&self) -> f64 {
         self.kinetic_j + self.shell_j + self.interaction_j
+    }
+
+    /// Energy in the shells `lo..=hi` and the tubes between and around them
+    /// (tubes `lo..=hi+1`): the energy a localised pulse carries, without
+    /// the radiation it left behind or sent ahead.
+    pub fn energy_between(&self, lo: usize, hi: usize) -> f64 {
+        let n = self.shell_energy_j.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let hi = hi.min(n - 1);
+        let lo = lo.min(hi);
+        let shells: f64 = self.shell_energy_j[lo..=hi].iter().sum();
+        let tubes: f64 = self.tube_interaction_j[lo..=(hi + 1).min(n)].iter().sum();
+        shells + tubes
     }
 }
 

@@ -209,14 +209,34 @@ impl<'a> Recorder<'a> {
             crate::params::Coupling::Work => 1.0,
             crate::params::Coupling::Paper => m.area / a_ref,
         };
+        let sc = &self.scratch;
+        let mut shell_energy = vec![0.0; m.n()];
+        for &s in &m.layout.free {
+            shell_energy[s] = 0.5 * m.mass[s] * sc.v[s] * sc.v[s] + m.landscapes[s].energy(sc.u[s])
+                - m.energy0[s];
+        }
+        let tube_interaction = m
+            .layout
+            .tubes
+            .iter()
+            .enumerate()
+            .map(|(t, kind)| match kind {
+                crate::layout::TubeKind::Enclosed => {
+                    factor * crate::gas::energy(m.p_atm, m.v0, sc.volume[t])
+                }
+                _ => 0.0,
+            })
+            .collect();
         self.snapshots.push(Snapshot {
             t,
-            u: self.scratch.u.clone(),
-            v: self.scratch.v.clone(),
+            u: sc.u.clone(),
+            v: sc.v.clone(),
             kinetic_j: parts.kinetic,
             shell_j: parts.shell,
             gas_j: parts.gas,
             interaction_j: factor * parts.gas,
+            shell_energy_j: shell_energy,
+            tube_interaction_j: tube_interaction,
         });
     }
 
