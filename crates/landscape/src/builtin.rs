@@ -6,7 +6,9 @@
 //! are plausible for the study's shell (barrier `k_s H^2/4 = 14 mJ`, about
 //! `0.1 mu R H T_total`; `a` about half the tube area) but are NOT FE
 //! results; every landscape built here carries `stand_in = true` so that
-//! outputs can say so.
+//! outputs can say so. The stand-ins of the three geometries of the
+//! continuum comparison scale the barrier like `mu R H T_total`:
+//! `k_s = 250 N/m (T_total / 4 mm)(15 mm / H)`.
 
 use crate::{Biased, Interpolation, Landscape, LandscapeError, Law, Polarity, Quartic};
 
@@ -18,6 +20,18 @@ pub const NAMES: &[(&str, &str)] = &[
     (
         "paper-standin",
         "analytic stand-in for the study's double shell: quartic ks=250 N/m, H=15 mm, a=1.1e-3 m2, m=30 g",
+    ),
+    (
+        "standin-h12.5-t3",
+        "analytic stand-in for the double shell H = 12.5 mm, T_total = 3 mm: quartic ks=225 N/m, H=12.5 mm, a=1.1e-3 m2, m=30 g",
+    ),
+    (
+        "standin-h15-t4",
+        "analytic stand-in for the double shell H = 15 mm, T_total = 4 mm (= paper-standin)",
+    ),
+    (
+        "standin-h17.5-t5",
+        "analytic stand-in for the double shell H = 17.5 mm, T_total = 5 mm: quartic ks=267.86 N/m, H=17.5 mm, a=1.1e-3 m2, m=30 g",
     ),
     (
         "tunable-standin",
@@ -42,7 +56,18 @@ pub fn lookup(name: &str, _interpolation: Interpolation) -> Result<Landscape, La
         .unwrap_or(name);
     let label = format!("builtin:{name}");
     let land = match name {
-        "paper-standin" => Landscape::new(Law::Quartic(paper_quartic()?), label)?,
+        "paper-standin" | "standin-h15-t4" => {
+            Landscape::new(Law::Quartic(paper_quartic()?), label)?
+        }
+        // barrier scaled like mu R H T_total from the paper stand-in:
+        // k_s = 250 N/m (T/4 mm)(15 mm/H)
+        "standin-h12.5-t3" => {
+            Landscape::new(Law::Quartic(Quartic::new(225.0, 0.0125, 1.1e-3)?), label)?
+        }
+        "standin-h17.5-t5" => Landscape::new(
+            Law::Quartic(Quartic::new(250.0 * 1.25 * 15.0 / 17.5, 0.0175, 1.1e-3)?),
+            label,
+        )?,
         "tunable-standin" => Landscape::new(
             Law::Biased(Biased::new(paper_quartic()?, 0.005, Polarity::Forward)?),
             label,

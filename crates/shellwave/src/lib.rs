@@ -6,4 +6,5 @@ pub mod commands;
 pub mod figures;
 pub mod output;
 pub mod scenario;
+pub mod studies;
 pub mod sweep;

@@ -1,0 +1,152 @@
+//! Numerical studies that compare the array model with the continuum kink
+//! theory (spec section 5). Each study produces serialisable records; the
+//! figures plot them, and the sweeps store them.
+
+use crate::sweep::SweepRecord;
+use anyhow::{anyhow, Result};
+use chain::measure::{front_speed, front_width};
+use chain::testing::published;
+use chain::{simulate, Direction, Excitation};
+use landscape::{Interpolation, Landscape};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use theory::{AirSpring, FitRange, KinkModel};
+
+/// One launched kink in a long undamped (or lightly damped) array, with
+/// the theory's prediction for the measured input energy.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KinkPoint {
+    /// sweep key
+    pub key: String,
+    /// landscape spec
+    pub landscape: String,
+    /// tube length, m
+    pub lt_m: f64,
+    /// tanh drive rate, 1/s
+    pub f_per_s: f64,
+    /// damping, kg/s
+    pub beta_kg_per_s: f64,
+    /// number of shells
+    pub n: usize,
+    /// energy of the pulse once it has left the driven end, J
+    pub E_in_J: f64,
+    /// where the front was (shell index, 0-based) when E_in was measured
+    pub front_at_e_in: f64,
+    /// continuum E_min, J
+    pub E_min_J: f64,
+    /// measured speed (steady part), shells/s
+    pub c_discrete: Option<f64>,
+    /// measured tanh width, shells
+    pub w_discrete: Option<f64>,
+    /// exact continuum speed at E_in, shells/s
+    pub c_theory: Option<f64>,
+    /// small-c expansion, shells/s
+    pub c_small_c: Option<f64>,
+    /// continuum width at c_theory, shells
+    pub w_theory: Option<f64>,
+    /// shells switched in the discrete model
+    pub switched: usize,
+    /// shells reached in order (the discrete N_stop when the wave dies)
+    pub reached: usize,
+    /// continuum N_stop at E_in (damped runs), shells
+    pub n_stop_theory: Option<f64>,
+    /// continuum c0, shells/s
+    pub c0: f64,
+}
+
+impl SweepRecord for KinkPoint {
+    fn key(&self) -> String {
+        self.key.clone()
+    }
+}
+
+/// Continuum model of a landscape in a tube of length `lt` (paper coupling,
+/// R = 25.4 mm, m from the landscape or 30 g, default k fit range).
+pub fn kink_model(land: &Landscape, lt: f64) -> Result<KinkModel> {
+    let air = AirSpring::tube(0.0254, lt, chain::P_ATM, theory::Coupling::Paper)?;
+    let kf = theory::fit_k(land, &air, FitRange::default())?;
+    let ks = theory::fit_ks(land)?;
+    Ok(KinkModel::new(kf.k, ks.ks, land.mass.unwrap_or(0.03), land.half_travel())?)
+}
+
+/// Launch a kink with the tanh drive at rate `f` into `n` shells and
+/// measure it. `beta = 0`: speed and width in the steady part; `beta > 0`:
+/// how far it gets.
+pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<KinkPoint> {
+    let land = Arc::new(Landscape::from_spec(spec, None, Interpolation::Spline)?);
+    let model = kink_model(&land, lt)?;
+    let mut sc = published(n, land.clone(), Direction::Forward);
+    sc.tubes.length = lt;
+    sc.tubes.pitch = lt;
+    for s in &mut sc.shells {
+        s.damping = beta;
+        s.mass = land.mass.unwrap_or(0.03);
+    }
+    let t0 = 0.02 + 5.0 / f;
+    sc.excitation = Excitation::Tanh { f, t0 };
+    // long enough to cross ~60% of the array at the slowest plausible speed
+    let c_guess = (0.5 * f * 4.0).clamp(20.0, model.c0());
+    let travel = 0.6 * n as f64 / c_guess;
+    sc.solver.t_end = t0 + travel.min(8.0);
+    sc.solver.energy = false;
+    let t_e = t0 + 8.0 / f;
+    let snaps: Vec<f64> = (1..=8).map(|i| t0 + i as f64 * travel / 8.0).collect();
+    sc.solver.snapshots = std::iter::once(t_e).chain(snaps).collect();
+    let r = simulate(&sc)?;
+    let h = land.half_travel();
+    let (ua, _) = land.stable_states();
+    // the pulse energy: the localised energy around the front soon after it
+    // has left the driven end (at t0 + 8/f the drive has finished)
+    let first = &r.snapshots[0];
+    let fit0 = front_width(&first.u, ua, h, Direction::Forward);
+    let e_in = match fit0 {
+        Some(fit) => {
+            let half = (8.0 * fit.width).ceil() as usize + 3;
+            let c = fit.centre.max(0.0).round() as usize;
+            first.energy_between(c.saturating_sub(half), c + half)
+        }
+        None => first.pulse_energy(),
+    };
+    let reached = r.arrived_in_order;
+    let c_discrete = front_speed(&r.arrival_times_s, reached / 3..(2 * reached) / 3 + 1).map(|x| x.0);
+    // width from the snapshot whose front is nearest the array's middle
+    let w_discrete = r
+        .snapshots
+        .iter()
+        .skip(1)
+        .filter_map(|s| front_width(&s.u, ua, h, Direction::Forward))
+        .filter(|fit| fit.centre > 20.0 && fit.centre < n as f64 - 20.0)
+        .min_by(|a, b| (a.centre - n as f64 / 2.0).abs().total_cmp(&(b.centre - n as f64 / 2.0).abs()))
+        .map(|fit| fit.width);
+    let c_theory = model.speed(e_in).ok();
+    Ok(KinkPoint {
+        key: format!("{spec}|lt={lt}|f={f}|beta={beta}|n={n}"),
+        landscape: spec.to_string(),
+        lt_m: lt,
+        f_per_s: f,
+        beta_kg_per_s: beta,
+        n,
+        E_in_J: e_in,
+        front_at_e_in: fit0.map(|f| f.centre).unwrap_or(0.0),
+        E_min_J: model.e_min(),
+        c_discrete: if beta == 0.0 { c_discrete } else { None },
+        w_discrete: if beta == 0.0 { w_discrete } else { None },
+        c_theory,
+        c_small_c: model.speed_small_c(e_in).ok(),
+        w_theory: c_theory.and_then(|c| model.width(c).ok()),
+        switched: r.switched,
+        reached,
+        n_stop_theory: if beta > 0.0 {
+            model.n_stop(e_in, beta).ok()
+        } else {
+            None
+        },
+        c0: model.c0(),
+    })
+}
+
+/// Check a finite-or-missing value for output.
+pub fn finite(x: Option<f64>) -> Result<f64> {
+    x.filter(|v| v.is_finite()).ok_or_else(|| anyhow!("value missing"))
+}
