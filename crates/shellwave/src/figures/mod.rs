@@ -5,6 +5,7 @@
 //! records behind them (`DIR/records/*.json`).
 
 pub mod chain;
+pub mod theory;
 
 use crate::scenario::ScenarioFile;
 use ::chain::ChainResult;
@@ -23,7 +24,72 @@ pub const FIGURES: &[(&str, &str)] = &[
         "fig9",
         "wave velocity versus shell index: N = 10 (left and right launch), N = 12, 172 kPa, L_t = 22 mm",
     ),
+    (
+        "fig10",
+        "nonlinear interaction force with its linear fit; quartic fit to the landscape",
+    ),
+    (
+        "fig11",
+        "kink speed and width versus E_in: discrete (N = 500, beta = 0) against the continuum, three geometries and three tube lengths",
+    ),
+    (
+        "fig12",
+        "velocity versus position in the damped array of 10 (beta = 2.5 kg/s): discrete against continuum with dissipation",
+    ),
+    (
+        "fig13",
+        "N_stop versus E_in, N = 500, five small beta: discrete against theory",
+    ),
 ];
+
+/// Drive rates of the kink sweeps (they set E_in), 1/s.
+pub const KINK_RATES: [f64; 8] = [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0];
+/// Drive rates of the N_stop sweep, 1/s.
+pub const NSTOP_RATES: [f64; 12] = [9.0, 10.0, 11.0, 12.5, 14.0, 16.0, 18.0, 21.0, 24.0, 28.0, 33.0, 40.0];
+/// Damping values of the N_stop sweep, kg/s.
+pub const NSTOP_BETAS: [f64; 5] = [0.03, 0.05, 0.08, 0.12, 0.2];
+
+/// One point of a kink sweep.
+#[derive(Debug, Clone)]
+pub struct KinkSpec {
+    /// landscape spec
+    pub landscape: String,
+    /// tube length, m
+    pub lt: f64,
+    /// tanh rate, 1/s
+    pub f: f64,
+    /// damping, kg/s
+    pub beta: f64,
+    /// shells
+    pub n: usize,
+}
+
+impl KinkSpec {
+    /// The sweep key (matches [`crate::studies::KinkPoint::key`]).
+    pub fn key(&self) -> String {
+        format!("{}|lt={}|f={}|beta={}|n={}", self.landscape, self.lt, self.f, self.beta, self.n)
+    }
+}
+
+/// Run (or resume) a kink sweep stored in `file`.
+pub fn kink_sweep(points: &[KinkSpec], file: &Path, label: &str) -> Result<Vec<crate::studies::KinkPoint>> {
+    let (recs, info) = crate::sweep::run(
+        points,
+        file,
+        KinkSpec::key,
+        |p| crate::studies::kink_point(&p.landscape, p.lt, p.f, p.beta, p.n),
+        label,
+    )?;
+    for (k, e) in &info.failed {
+        eprintln!("warning: sweep point {k} failed: {e}");
+    }
+    Ok(recs)
+}
+
+fn model_for(spec: &str, lt: f64) -> Result<::theory::KinkModel> {
+    let land = landscape::Landscape::from_spec(spec, None, landscape::Interpolation::Spline)?;
+    crate::studies::kink_model(&land, lt)
+}
 
 /// Run built-in scenarios in parallel (with a progress bar) with a time
 /// series on a fine grid; records are written to `out/records/`.
@@ -106,6 +172,75 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             let note = results.first().map(stand_in_note).unwrap_or_default();
             let fig = chain::velocity(&runs, &format!("Wave velocity along the array{note}"));
             rendered(plot::render(&fig, &out.join("fig9-velocity"))?, &mut files);
+        }
+        "fig10" => {
+            let land = landscape::Landscape::from_spec("builtin:default", None, landscape::Interpolation::Spline)?;
+            let air = ::theory::AirSpring::tube(0.0254, 0.028, ::chain::P_ATM, ::theory::Coupling::Paper)?;
+            let k = ::theory::fit_k(&land, &air, ::theory::FitRange::default())?;
+            let ks = ::theory::fit_ks(&land)?;
+            let rec_dir = out.join("records");
+            std::fs::create_dir_all(&rec_dir)?;
+            crate::output::write_json(&(&k, &ks), &rec_dir.join("fig10.json"))?;
+            let note = if land.stand_in { " (stand-in)" } else { "" };
+            let figs = [
+                theory::interaction_force(&k, &format!("Air-spring force, L_t = 28 mm{note}")),
+                theory::quartic_fit(&ks, &format!("Quartic fit of {}{note}", land.label)),
+            ];
+            rendered(plot::render_grid(&figs, 2, None, &out.join("fig10-fits"))?, &mut files);
+        }
+        "fig11" => {
+            let rec = out.join("records");
+            let geoms = [
+                ("builtin:standin-h12.5-t3", 0.028, "H,T = 12.5, 3 mm"),
+                ("builtin:standin-h15-t4", 0.028, "H,T = 15, 4 mm"),
+                ("builtin:standin-h17.5-t5", 0.028, "H,T = 17.5, 5 mm"),
+            ];
+            let tubes = [
+                ("builtin:standin-h15-t4", 0.022, "L_t = 22 mm"),
+                ("builtin:standin-h15-t4", 0.028, "L_t = 28 mm"),
+                ("builtin:standin-h15-t4", 0.032, "L_t = 32 mm"),
+            ];
+            let mut points = Vec::new();
+            for (spec, lt, _) in geoms.iter().chain(tubes.iter()) {
+                for f in KINK_RATES {
+                    points.push(KinkSpec { landscape: spec.to_string(), lt: *lt, f, beta: 0.0, n: 500 });
+                }
+            }
+            let recs = kink_sweep(&points, &rec.join("fig11.csv"), "fig11 kinks")?;
+            for (set, name) in [(&geoms, "geometries"), (&tubes, "tubes")] {
+                let mut groups = Vec::new();
+                for (spec, lt, label) in set.iter() {
+                    let pts: Vec<_> = recs
+                        .iter()
+                        .filter(|r| r.landscape == *spec && r.lt_m == *lt)
+                        .cloned()
+                        .collect();
+                    groups.push((label.to_string(), pts, model_for(spec, *lt)?));
+                }
+                let figs = [
+                    theory::kink_versus_energy(&groups, false, "Kink speed (N = 500, beta = 0; stand-in landscapes)"),
+                    theory::kink_versus_energy(&groups, true, "Kink width"),
+                ];
+                rendered(plot::render_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?, &mut files);
+            }
+        }
+        "fig13" => {
+            let rec = out.join("records");
+            let spec = "builtin:default";
+            let mut points = Vec::new();
+            for beta in NSTOP_BETAS {
+                for f in NSTOP_RATES {
+                    points.push(KinkSpec { landscape: spec.into(), lt: 0.028, f, beta, n: 500 });
+                }
+            }
+            let recs = kink_sweep(&points, &rec.join("fig13.csv"), "fig13 N_stop")?;
+            let model = model_for(spec, 0.028)?;
+            let groups: Vec<_> = NSTOP_BETAS
+                .iter()
+                .map(|&b| (b, recs.iter().filter(|r| r.beta_kg_per_s == b).cloned().collect(), model))
+                .collect();
+            let fig = theory::n_stop(&groups, "N_stop versus input energy (N = 500; stand-in landscape)");
+            rendered(plot::render(&fig, &out.join("fig13-nstop"))?, &mut files);
         }
         other => bail!(
             "unknown figure '{other}' (known: {})",

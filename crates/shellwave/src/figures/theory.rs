@@ -1,0 +1,89 @@
+//! Figures of the continuum comparison (spec section 6, items 10-13). The
+//! numbers come from [`crate::studies`] records (stored in
+//! `DIR/records/`, resumable); these functions only draw them.
+
+use crate::studies::KinkPoint;
+use plot::{Figure, Series};
+use theory::{KFit, KinkModel, KsFit};
+
+/// Item 10, left: the nonlinear interaction force and its linear fit.
+pub fn interaction_force(k: &KFit, title: &str) -> Figure {
+    let d: Vec<f64> = k.samples.iter().map(|s| s.delta * 1e3).collect();
+    let mut fig = Figure::new(title, "relative pole displacement u_i - u_(i+1) (mm)", "restoring force (N)");
+    fig.push(Series::line("nonlinear (Boyle), mean", d.clone(), k.samples.iter().map(|s| s.force).collect::<Vec<_>>()).color(0).width(2));
+    fig.push(Series::line("range over mean position", d.clone(), k.samples.iter().map(|s| s.force_min).collect::<Vec<_>>()).color(0).dashed());
+    fig.push(Series::line("", d.clone(), k.samples.iter().map(|s| s.force_max).collect::<Vec<_>>()).color(0).dashed());
+    fig.push(Series::line(format!("linear fit k = {:.0} N/m", k.k), d, k.samples.iter().map(|s| s.linear).collect::<Vec<_>>()).color(1));
+    fig
+}
+
+/// Item 10, right: the landscape and its quartic fit.
+pub fn quartic_fit(ks: &KsFit, title: &str) -> Figure {
+    let u: Vec<f64> = ks.samples.iter().map(|s| s.u * 1e3).collect();
+    let mut fig = Figure::new(title, "pole displacement u (mm)", "energy U (mJ)");
+    fig.push(Series::line("landscape", u.clone(), ks.samples.iter().map(|s| s.energy * 1e3).collect::<Vec<_>>()).color(0).width(2));
+    fig.push(Series::line(format!("quartic fit k_s = {:.1} N/m", ks.ks), u, ks.samples.iter().map(|s| s.quartic * 1e3).collect::<Vec<_>>()).color(1).dashed());
+    fig
+}
+
+/// Item 11: speed (or width) versus E_in/E_min, discrete markers against
+/// the exact and small-c continuum lines, one colour per group.
+pub fn kink_versus_energy(
+    groups: &[(String, Vec<KinkPoint>, KinkModel)],
+    width: bool,
+    title: &str,
+) -> Figure {
+    let y_label = if width { "kink width w (shells)" } else { "kink speed c (shells/s)" };
+    let mut fig = Figure::new(title, "E_in / E_min", y_label);
+    for (i, (label, pts, model)) in groups.iter().enumerate() {
+        let x: Vec<f64> = pts.iter().map(|p| p.E_in_J / p.E_min_J).collect();
+        let y: Vec<f64> = pts
+            .iter()
+            .map(|p| if width { p.w_discrete } else { p.c_discrete }.unwrap_or(f64::NAN))
+            .collect();
+        fig.push(Series::markers(format!("{label} discrete"), x.clone(), y).color(i));
+        let xmax = x.iter().copied().fold(1.05, f64::max) * 1.02;
+        let line_x: Vec<f64> = (0..=200).map(|k| 1.0 + (xmax - 1.0) * k as f64 / 200.0).collect();
+        let e_min = model.e_min();
+        let exact: Vec<f64> = line_x
+            .iter()
+            .map(|&r| {
+                let c = model.speed(r * e_min).ok();
+                if width {
+                    c.and_then(|c| model.width(c).ok()).unwrap_or(f64::NAN)
+                } else {
+                    c.unwrap_or(f64::NAN)
+                }
+            })
+            .collect();
+        fig.push(Series::line(format!("{label} continuum"), line_x.clone(), exact).color(i));
+        if !width {
+            let small: Vec<f64> = line_x
+                .iter()
+                .map(|&r| model.speed_small_c(r * e_min).unwrap_or(f64::NAN))
+                .map(|c| if c < 1.2 * model.c0() { c } else { f64::NAN })
+                .collect();
+            fig.push(Series::line(format!("{label} small-c"), line_x, small).color(i).dashed());
+        }
+    }
+    fig
+}
+
+/// Item 13: discrete N_stop (markers) against the continuum N_stop (lines)
+/// versus E_in/E_min, one colour per beta.
+pub fn n_stop(groups: &[(f64, Vec<KinkPoint>, KinkModel)], title: &str) -> Figure {
+    let mut fig = Figure::new(title, "E_in / E_min", "shells switched before the wave stops");
+    for (i, (beta, pts, model)) in groups.iter().enumerate() {
+        let x: Vec<f64> = pts.iter().map(|p| p.E_in_J / p.E_min_J).collect();
+        let y: Vec<f64> = pts.iter().map(|p| p.reached as f64 - p.front_at_e_in).collect();
+        fig.push(Series::markers(format!("beta = {beta} kg/s discrete"), x.clone(), y).color(i));
+        let xmax = x.iter().copied().fold(1.05, f64::max) * 1.02;
+        let lx: Vec<f64> = (0..=200).map(|k| 1.0 + (xmax - 1.0) * k as f64 / 200.0).collect();
+        let ly: Vec<f64> = lx
+            .iter()
+            .map(|&r| model.n_stop(r * model.e_min(), *beta).unwrap_or(f64::NAN))
+            .collect();
+        fig.push(Series::line(format!("beta = {beta} continuum"), lx, ly).color(i));
+    }
+    fig
+}
