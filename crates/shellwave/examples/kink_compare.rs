@@ -3,7 +3,11 @@
 use shellwave::studies::kink_point;
 
 fn main() -> anyhow::Result<()> {
-    let beta: f64 = std::env::args().nth(1).map(|s| s.parse()).transpose()?.unwrap_or(0.0);
+    let beta: f64 = std::env::args()
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(0.0);
     println!("      f     E_in/Emin   c_disc   c_th   dc%    w_disc  w_th  dw%  reached  Nstop_th");
     for f in [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0] {
         let p = kink_point("builtin:paper-standin", 0.028, f, beta, 500)?;
@@ -11,7 +15,10 @@ fn main() -> anyhow::Result<()> {
             (Some(a), Some(b)) => format!("{:6.2}", 100.0 * (a - b) / b),
             _ => "     -".into(),
         };
-        let o = |a: Option<f64>| a.map(|v| format!("{v:7.2}")).unwrap_or_else(|| "      -".into());
+        let o = |a: Option<f64>| {
+            a.map(|v| format!("{v:7.2}"))
+                .unwrap_or_else(|| "      -".into())
+        };
         println!(
             "{f:7.1} {:10.4} {} {} {} {} {} {} {:6} {} (front at {:.1})",
             p.E_in_J / p.E_min_J,

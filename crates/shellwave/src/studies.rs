@@ -67,7 +67,12 @@ pub fn kink_model(land: &Landscape, lt: f64) -> Result<KinkModel> {
     let air = AirSpring::tube(0.0254, lt, chain::P_ATM, theory::Coupling::Paper)?;
     let kf = theory::fit_k(land, &air, FitRange::default())?;
     let ks = theory::fit_ks(land)?;
-    Ok(KinkModel::new(kf.k, ks.ks, land.mass.unwrap_or(0.03), land.half_travel())?)
+    Ok(KinkModel::new(
+        kf.k,
+        ks.ks,
+        land.mass.unwrap_or(0.03),
+        land.half_travel(),
+    )?)
 }
 
 /// Launch a kink with the tanh drive at rate `f` into `n` shells and
@@ -91,7 +96,7 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
     sc.solver.t_end = t0 + travel.min(8.0);
     sc.solver.energy = false;
     let t_e = t0 + 8.0 / f;
-    let snaps: Vec<f64> = (1..=8).map(|i| t0 + i as f64 * travel / 8.0).collect();
+    let snaps: Vec<f64> = (1..=12).map(|i| t0 + i as f64 * travel / 12.0).collect();
     sc.solver.snapshots = std::iter::once(t_e).chain(snaps).collect();
     let r = simulate(&sc)?;
     let h = land.half_travel();
@@ -109,16 +114,20 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
         None => first.pulse_energy(),
     };
     let reached = r.arrived_in_order;
-    let c_discrete = front_speed(&r.arrival_times_s, reached / 3..(2 * reached) / 3 + 1).map(|x| x.0);
-    // width from the snapshot whose front is nearest the array's middle
-    let w_discrete = r
+    let c_discrete =
+        front_speed(&r.arrival_times_s, reached / 3..(2 * reached) / 3 + 1).map(|x| x.0);
+    // width: median over the snapshots whose front is well inside the array
+    // (away from the driven end and from the far end)
+    let mut widths: Vec<f64> = r
         .snapshots
         .iter()
         .skip(1)
         .filter_map(|s| front_width(&s.u, ua, h, Direction::Forward))
-        .filter(|fit| fit.centre > 20.0 && fit.centre < n as f64 - 20.0)
-        .min_by(|a, b| (a.centre - n as f64 / 2.0).abs().total_cmp(&(b.centre - n as f64 / 2.0).abs()))
-        .map(|fit| fit.width);
+        .filter(|fit| fit.centre > 0.2 * n as f64 && fit.centre < 0.8 * n as f64)
+        .map(|fit| fit.width)
+        .collect();
+    widths.sort_by(f64::total_cmp);
+    let w_discrete = (!widths.is_empty()).then(|| widths[widths.len() / 2]);
     let c_theory = model.speed(e_in).ok();
     Ok(KinkPoint {
         key: format!("{spec}|lt={lt}|f={f}|beta={beta}|n={n}"),
@@ -148,5 +157,75 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
 
 /// Check a finite-or-missing value for output.
 pub fn finite(x: Option<f64>) -> Result<f64> {
-    x.filter(|v| v.is_finite()).ok_or_else(|| anyhow!("value missing"))
+    x.filter(|v| v.is_finite())
+        .ok_or_else(|| anyhow!("value missing"))
+}
+
+/// Velocity along a short damped array: discrete and continuum.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DampedRun {
+    /// tanh drive rate, 1/s
+    pub f_per_s: f64,
+    /// pulse energy when the front passes shell 2, J
+    pub E_in_J: f64,
+    /// continuum E_min, J
+    pub E_min_J: f64,
+    /// (position of the pair midpoint in shells from the launch end, 1-based,
+    /// discrete velocity in shells/s)
+    pub discrete: Vec<(f64, f64)>,
+    /// (position, continuum speed with dissipation) from shell 2 on
+    pub continuum: Vec<(f64, f64)>,
+}
+
+/// Item 12: the published N = 10 array (beta = 2.5 kg/s) driven at the
+/// given tanh rates. E_in is the pulse energy of the whole array when the
+/// front crosses shell 2; the continuum speed c(x) starts there.
+pub fn damped_short_array(rates: &[f64]) -> Result<Vec<DampedRun>> {
+    let land = Arc::new(Landscape::from_spec(
+        "builtin:default",
+        None,
+        Interpolation::Spline,
+    )?);
+    let model = kink_model(&land, 0.028)?;
+    let beta = 2.5;
+    let mut out = Vec::new();
+    for &f in rates {
+        let mut sc = published(10, land.clone(), Direction::Forward);
+        let t0 = 0.02 + 5.0 / f;
+        sc.excitation = Excitation::Tanh { f, t0 };
+        sc.solver.t_end = t0 + 0.5;
+        sc.solver.energy = false;
+        let first = simulate(&sc)?;
+        let t2 = first.arrival_times_s[1]
+            .ok_or_else(|| anyhow!("f = {f}: the wave never reached shell 2"))?;
+        sc.solver.snapshots = vec![t2];
+        let r = simulate(&sc)?;
+        let e_in = r.snapshots.first().map(|s| s.pulse_energy()).unwrap_or(0.0);
+        let discrete = r
+            .velocity_shells_per_s
+            .iter()
+            .enumerate()
+            .skip(1)
+            .filter_map(|(j, v)| v.map(|v| (j as f64 + 1.5, v)))
+            .collect();
+        let positions: Vec<f64> = (0..=80).map(|i| i as f64 * 0.1).collect();
+        let continuum = positions
+            .iter()
+            .map(|&x| {
+                (
+                    2.0 + x,
+                    model.speed_at_position(e_in, beta, x).unwrap_or(f64::NAN),
+                )
+            })
+            .collect();
+        out.push(DampedRun {
+            f_per_s: f,
+            E_in_J: e_in,
+            E_min_J: model.e_min(),
+            discrete,
+            continuum,
+        });
+    }
+    Ok(out)
 }

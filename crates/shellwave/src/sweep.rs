@@ -85,7 +85,12 @@ where
     }
     let existing: Vec<R> = read_records(path)?;
     let done: HashSet<String> = existing.iter().map(|r| r.key()).collect();
-    let todo: Vec<&P> = points.iter().filter(|p| !done.contains(&key(p))).collect();
+    // each missing key once (a grid may list a point twice)
+    let mut seen = HashSet::new();
+    let todo: Vec<&P> = points
+        .iter()
+        .filter(|p| !done.contains(&key(p)) && seen.insert(key(p)))
+        .collect();
     // rewrite the file if its last line was partial, so appends stay valid
     let needs_rewrite = path.exists() && {
         let text = std::fs::read_to_string(path)?;
@@ -147,9 +152,10 @@ where
         })
         .collect();
     bar.finish_and_clear();
+    let unique: HashSet<String> = points.iter().map(&key).collect();
     let info = SweepInfo {
-        total: points.len(),
-        reused: points.len() - todo.len(),
+        total: unique.len(),
+        reused: unique.len() - todo.len(),
         computed: new.len(),
         failed: failed.into_inner().unwrap_or_default(),
     };

@@ -67,7 +67,8 @@ pub fn run(args: TheoryArgs) -> Result<()> {
         .transpose()?;
     let mut range = FitRange::default();
     if let Some(r) = args.fit_range.as_deref() {
-        range = FitRange::with_delta_max(units::parse(r, Dimension::Length).context("--fit-range")?);
+        range =
+            FitRange::with_delta_max(units::parse(r, Dimension::Length).context("--fit-range")?);
     }
     // beta only matters with an input energy; take it from the flag if given
     let beta = args
@@ -81,8 +82,21 @@ pub fn run(args: TheoryArgs) -> Result<()> {
         println!("{}", serde_json::to_string(&s)?);
         return Ok(());
     }
-    println!("shellwave theory — landscape {}{}", s.landscape, if s.stand_in { " (analytic stand-in)" } else { "" });
-    println!("  H = {:.3} mm, m = {:.1} g, coupling {:?}", s.H_m * 1e3, s.m_kg * 1e3, s.coupling);
+    println!(
+        "shellwave theory — landscape {}{}",
+        s.landscape,
+        if s.stand_in {
+            " (analytic stand-in)"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "  H = {:.3} mm, m = {:.1} g, coupling {:?}",
+        s.H_m * 1e3,
+        s.m_kg * 1e3,
+        s.coupling
+    );
     println!(
         "  k   = {:.1} N/m (fit over |du| <= {:.2} mm, rms {:.1e}; linearised {:.1} N/m)",
         s.k_N_per_m,
@@ -90,7 +104,10 @@ pub fn run(args: TheoryArgs) -> Result<()> {
         s.k_fit_rms_relative,
         s.k_lin_N_per_m
     );
-    println!("  k_s = {:.2} N/m (quartic fit, rms {:.1e})", s.ks_N_per_m, s.ks_fit_rms_relative);
+    println!(
+        "  k_s = {:.2} N/m (quartic fit, rms {:.1e})",
+        s.ks_N_per_m, s.ks_fit_rms_relative
+    );
     println!(
         "  c0 = {:.2} shells/s, c_s = {:.2} shells/s, w0 = {:.3} shells, E_min = {:.4} mJ",
         s.c0_shells_per_s,
@@ -98,7 +115,10 @@ pub fn run(args: TheoryArgs) -> Result<()> {
         s.w0_shells,
         s.E_min_J * 1e3
     );
-    let f = |x: Option<f64>, scale: f64| x.map(|v| format!("{:.4}", v * scale)).unwrap_or_else(|| "-".into());
+    let f = |x: Option<f64>, scale: f64| {
+        x.map(|v| format!("{:.4}", v * scale))
+            .unwrap_or_else(|| "-".into())
+    };
     if let Some(e) = s.E_in_J {
         println!(
             "  E_in = {:.4} mJ: c = {} shells/s (small-c {}), w = {} shells",

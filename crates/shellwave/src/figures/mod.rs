@@ -45,7 +45,9 @@ pub const FIGURES: &[(&str, &str)] = &[
 /// Drive rates of the kink sweeps (they set E_in), 1/s.
 pub const KINK_RATES: [f64; 8] = [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0];
 /// Drive rates of the N_stop sweep, 1/s.
-pub const NSTOP_RATES: [f64; 12] = [9.0, 10.0, 11.0, 12.5, 14.0, 16.0, 18.0, 21.0, 24.0, 28.0, 33.0, 40.0];
+pub const NSTOP_RATES: [f64; 12] = [
+    9.0, 10.0, 11.0, 12.5, 14.0, 16.0, 18.0, 21.0, 24.0, 28.0, 33.0, 40.0,
+];
 /// Damping values of the N_stop sweep, kg/s.
 pub const NSTOP_BETAS: [f64; 5] = [0.03, 0.05, 0.08, 0.12, 0.2];
 
@@ -67,12 +69,19 @@ pub struct KinkSpec {
 impl KinkSpec {
     /// The sweep key (matches [`crate::studies::KinkPoint::key`]).
     pub fn key(&self) -> String {
-        format!("{}|lt={}|f={}|beta={}|n={}", self.landscape, self.lt, self.f, self.beta, self.n)
+        format!(
+            "{}|lt={}|f={}|beta={}|n={}",
+            self.landscape, self.lt, self.f, self.beta, self.n
+        )
     }
 }
 
 /// Run (or resume) a kink sweep stored in `file`.
-pub fn kink_sweep(points: &[KinkSpec], file: &Path, label: &str) -> Result<Vec<crate::studies::KinkPoint>> {
+pub fn kink_sweep(
+    points: &[KinkSpec],
+    file: &Path,
+    label: &str,
+) -> Result<Vec<crate::studies::KinkPoint>> {
     let (recs, info) = crate::sweep::run(
         points,
         file,
@@ -174,8 +183,17 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             rendered(plot::render(&fig, &out.join("fig9-velocity"))?, &mut files);
         }
         "fig10" => {
-            let land = landscape::Landscape::from_spec("builtin:default", None, landscape::Interpolation::Spline)?;
-            let air = ::theory::AirSpring::tube(0.0254, 0.028, ::chain::P_ATM, ::theory::Coupling::Paper)?;
+            let land = landscape::Landscape::from_spec(
+                "builtin:default",
+                None,
+                landscape::Interpolation::Spline,
+            )?;
+            let air = ::theory::AirSpring::tube(
+                0.0254,
+                0.028,
+                ::chain::P_ATM,
+                ::theory::Coupling::Paper,
+            )?;
             let k = ::theory::fit_k(&land, &air, ::theory::FitRange::default())?;
             let ks = ::theory::fit_ks(&land)?;
             let rec_dir = out.join("records");
@@ -186,7 +204,10 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 theory::interaction_force(&k, &format!("Air-spring force, L_t = 28 mm{note}")),
                 theory::quartic_fit(&ks, &format!("Quartic fit of {}{note}", land.label)),
             ];
-            rendered(plot::render_grid(&figs, 2, None, &out.join("fig10-fits"))?, &mut files);
+            rendered(
+                plot::render_grid(&figs, 2, None, &out.join("fig10-fits"))?,
+                &mut files,
+            );
         }
         "fig11" => {
             let rec = out.join("records");
@@ -203,7 +224,13 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             let mut points = Vec::new();
             for (spec, lt, _) in geoms.iter().chain(tubes.iter()) {
                 for f in KINK_RATES {
-                    points.push(KinkSpec { landscape: spec.to_string(), lt: *lt, f, beta: 0.0, n: 500 });
+                    points.push(KinkSpec {
+                        landscape: spec.to_string(),
+                        lt: *lt,
+                        f,
+                        beta: 0.0,
+                        n: 500,
+                    });
                 }
             }
             let recs = kink_sweep(&points, &rec.join("fig11.csv"), "fig11 kinks")?;
@@ -218,11 +245,39 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                     groups.push((label.to_string(), pts, model_for(spec, *lt)?));
                 }
                 let figs = [
-                    theory::kink_versus_energy(&groups, false, "Kink speed (N = 500, beta = 0; stand-in landscapes)"),
+                    theory::kink_versus_energy(
+                        &groups,
+                        false,
+                        "Kink speed (N = 500, beta = 0; stand-in landscapes)",
+                    ),
                     theory::kink_versus_energy(&groups, true, "Kink width"),
                 ];
-                rendered(plot::render_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?, &mut files);
+                rendered(
+                    plot::render_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?,
+                    &mut files,
+                );
             }
+        }
+        "fig12" => {
+            let recs = crate::studies::damped_short_array(&[20.0, 43.4, 80.0, 150.0])?;
+            let rec_dir = out.join("records");
+            std::fs::create_dir_all(&rec_dir)?;
+            crate::output::write_json(&recs, &rec_dir.join("fig12.json"))?;
+            let fig = theory::velocity_versus_position(
+                &recs,
+                "Velocity along the damped array (N = 10, beta = 2.5 kg/s; stand-in landscape)",
+            )
+            .y_range(0.0, 1000.0)
+            .caption(
+                "The last pairs accelerate at the vented end (up to 4400 shells/s, above the axis; \
+                 all values in records/fig12.json). The continuum model, started from the pulse \
+                 energy at shell 2, predicts the kink to stop within a few shells: in the driven \
+                 10-shell array the drive, not the kink energy, carries the wave.",
+            );
+            rendered(
+                plot::render(&fig, &out.join("fig12-velocity-position"))?,
+                &mut files,
+            );
         }
         "fig13" => {
             let rec = out.join("records");
@@ -230,16 +285,34 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             let mut points = Vec::new();
             for beta in NSTOP_BETAS {
                 for f in NSTOP_RATES {
-                    points.push(KinkSpec { landscape: spec.into(), lt: 0.028, f, beta, n: 500 });
+                    points.push(KinkSpec {
+                        landscape: spec.into(),
+                        lt: 0.028,
+                        f,
+                        beta,
+                        n: 500,
+                    });
                 }
             }
             let recs = kink_sweep(&points, &rec.join("fig13.csv"), "fig13 N_stop")?;
             let model = model_for(spec, 0.028)?;
             let groups: Vec<_> = NSTOP_BETAS
                 .iter()
-                .map(|&b| (b, recs.iter().filter(|r| r.beta_kg_per_s == b).cloned().collect(), model))
+                .map(|&b| {
+                    (
+                        b,
+                        recs.iter()
+                            .filter(|r| r.beta_kg_per_s == b)
+                            .cloned()
+                            .collect(),
+                        model,
+                    )
+                })
                 .collect();
-            let fig = theory::n_stop(&groups, "N_stop versus input energy (N = 500; stand-in landscape)");
+            let fig = theory::n_stop(
+                &groups,
+                "N_stop versus input energy (N = 500; stand-in landscape)",
+            );
             rendered(plot::render(&fig, &out.join("fig13-nstop"))?, &mut files);
         }
         other => bail!(

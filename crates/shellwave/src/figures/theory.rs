@@ -2,18 +2,53 @@
 //! numbers come from [`crate::studies`] records (stored in
 //! `DIR/records/`, resumable); these functions only draw them.
 
-use crate::studies::KinkPoint;
+use crate::studies::{DampedRun, KinkPoint};
 use plot::{Figure, Series};
 use theory::{KFit, KinkModel, KsFit};
 
 /// Item 10, left: the nonlinear interaction force and its linear fit.
 pub fn interaction_force(k: &KFit, title: &str) -> Figure {
     let d: Vec<f64> = k.samples.iter().map(|s| s.delta * 1e3).collect();
-    let mut fig = Figure::new(title, "relative pole displacement u_i - u_(i+1) (mm)", "restoring force (N)");
-    fig.push(Series::line("nonlinear (Boyle), mean", d.clone(), k.samples.iter().map(|s| s.force).collect::<Vec<_>>()).color(0).width(2));
-    fig.push(Series::line("range over mean position", d.clone(), k.samples.iter().map(|s| s.force_min).collect::<Vec<_>>()).color(0).dashed());
-    fig.push(Series::line("", d.clone(), k.samples.iter().map(|s| s.force_max).collect::<Vec<_>>()).color(0).dashed());
-    fig.push(Series::line(format!("linear fit k = {:.0} N/m", k.k), d, k.samples.iter().map(|s| s.linear).collect::<Vec<_>>()).color(1));
+    let mut fig = Figure::new(
+        title,
+        "relative pole displacement u_i - u_(i+1) (mm)",
+        "restoring force (N)",
+    );
+    fig.push(
+        Series::line(
+            "nonlinear (Boyle), mean",
+            d.clone(),
+            k.samples.iter().map(|s| s.force).collect::<Vec<_>>(),
+        )
+        .color(0)
+        .width(2),
+    );
+    fig.push(
+        Series::line(
+            "range over mean position",
+            d.clone(),
+            k.samples.iter().map(|s| s.force_min).collect::<Vec<_>>(),
+        )
+        .color(0)
+        .dashed(),
+    );
+    fig.push(
+        Series::line(
+            "",
+            d.clone(),
+            k.samples.iter().map(|s| s.force_max).collect::<Vec<_>>(),
+        )
+        .color(0)
+        .dashed(),
+    );
+    fig.push(
+        Series::line(
+            format!("linear fit k = {:.0} N/m", k.k),
+            d,
+            k.samples.iter().map(|s| s.linear).collect::<Vec<_>>(),
+        )
+        .color(1),
+    );
     fig
 }
 
@@ -21,8 +56,30 @@ pub fn interaction_force(k: &KFit, title: &str) -> Figure {
 pub fn quartic_fit(ks: &KsFit, title: &str) -> Figure {
     let u: Vec<f64> = ks.samples.iter().map(|s| s.u * 1e3).collect();
     let mut fig = Figure::new(title, "pole displacement u (mm)", "energy U (mJ)");
-    fig.push(Series::line("landscape", u.clone(), ks.samples.iter().map(|s| s.energy * 1e3).collect::<Vec<_>>()).color(0).width(2));
-    fig.push(Series::line(format!("quartic fit k_s = {:.1} N/m", ks.ks), u, ks.samples.iter().map(|s| s.quartic * 1e3).collect::<Vec<_>>()).color(1).dashed());
+    fig.push(
+        Series::line(
+            "landscape",
+            u.clone(),
+            ks.samples
+                .iter()
+                .map(|s| s.energy * 1e3)
+                .collect::<Vec<_>>(),
+        )
+        .color(0)
+        .width(2),
+    );
+    fig.push(
+        Series::line(
+            format!("quartic fit k_s = {:.1} N/m", ks.ks),
+            u,
+            ks.samples
+                .iter()
+                .map(|s| s.quartic * 1e3)
+                .collect::<Vec<_>>(),
+        )
+        .color(1)
+        .dashed(),
+    );
     fig
 }
 
@@ -33,7 +90,11 @@ pub fn kink_versus_energy(
     width: bool,
     title: &str,
 ) -> Figure {
-    let y_label = if width { "kink width w (shells)" } else { "kink speed c (shells/s)" };
+    let y_label = if width {
+        "kink width w (shells)"
+    } else {
+        "kink speed c (shells/s)"
+    };
     let mut fig = Figure::new(title, "E_in / E_min", y_label);
     for (i, (label, pts, model)) in groups.iter().enumerate() {
         let x: Vec<f64> = pts.iter().map(|p| p.E_in_J / p.E_min_J).collect();
@@ -43,7 +104,9 @@ pub fn kink_versus_energy(
             .collect();
         fig.push(Series::markers(format!("{label} discrete"), x.clone(), y).color(i));
         let xmax = x.iter().copied().fold(1.05, f64::max) * 1.02;
-        let line_x: Vec<f64> = (0..=200).map(|k| 1.0 + (xmax - 1.0) * k as f64 / 200.0).collect();
+        let line_x: Vec<f64> = (0..=200)
+            .map(|k| 1.0 + (xmax - 1.0) * k as f64 / 200.0)
+            .collect();
         let e_min = model.e_min();
         let exact: Vec<f64> = line_x
             .iter()
@@ -63,7 +126,11 @@ pub fn kink_versus_energy(
                 .map(|&r| model.speed_small_c(r * e_min).unwrap_or(f64::NAN))
                 .map(|c| if c < 1.2 * model.c0() { c } else { f64::NAN })
                 .collect();
-            fig.push(Series::line(format!("{label} small-c"), line_x, small).color(i).dashed());
+            fig.push(
+                Series::line(format!("{label} small-c"), line_x, small)
+                    .color(i)
+                    .dashed(),
+            );
         }
     }
     fig
@@ -72,18 +139,44 @@ pub fn kink_versus_energy(
 /// Item 13: discrete N_stop (markers) against the continuum N_stop (lines)
 /// versus E_in/E_min, one colour per beta.
 pub fn n_stop(groups: &[(f64, Vec<KinkPoint>, KinkModel)], title: &str) -> Figure {
-    let mut fig = Figure::new(title, "E_in / E_min", "shells switched before the wave stops");
+    let mut fig = Figure::new(
+        title,
+        "E_in / E_min",
+        "shells switched before the wave stops",
+    );
     for (i, (beta, pts, model)) in groups.iter().enumerate() {
         let x: Vec<f64> = pts.iter().map(|p| p.E_in_J / p.E_min_J).collect();
-        let y: Vec<f64> = pts.iter().map(|p| p.reached as f64 - p.front_at_e_in).collect();
+        let y: Vec<f64> = pts
+            .iter()
+            .map(|p| p.reached as f64 - p.front_at_e_in)
+            .collect();
         fig.push(Series::markers(format!("beta = {beta} kg/s discrete"), x.clone(), y).color(i));
         let xmax = x.iter().copied().fold(1.05, f64::max) * 1.02;
-        let lx: Vec<f64> = (0..=200).map(|k| 1.0 + (xmax - 1.0) * k as f64 / 200.0).collect();
+        let lx: Vec<f64> = (0..=200)
+            .map(|k| 1.0 + (xmax - 1.0) * k as f64 / 200.0)
+            .collect();
         let ly: Vec<f64> = lx
             .iter()
             .map(|&r| model.n_stop(r * model.e_min(), *beta).unwrap_or(f64::NAN))
             .collect();
         fig.push(Series::line(format!("beta = {beta} continuum"), lx, ly).color(i));
+    }
+    fig
+}
+
+/// Item 12: velocity versus position in the damped array of 10.
+pub fn velocity_versus_position(runs: &[DampedRun], title: &str) -> Figure {
+    let mut fig = Figure::new(
+        title,
+        "position (shells from the launch end)",
+        "velocity (shells/s)",
+    );
+    for (i, r) in runs.iter().enumerate() {
+        let label = format!("E_in = {:.2} E_min", r.E_in_J / r.E_min_J);
+        let (x, y): (Vec<f64>, Vec<f64>) = r.discrete.iter().copied().unzip();
+        fig.push(Series::markers(format!("{label} discrete"), x, y).color(i));
+        let (x, y): (Vec<f64>, Vec<f64>) = r.continuum.iter().copied().unzip();
+        fig.push(Series::line(format!("{label} continuum"), x, y).color(i));
     }
     fig
 }
