@@ -168,3 +168,55 @@ fn bad_input_fails_cleanly_naming_the_problem() {
         );
     }
 }
+
+#[test]
+fn theory_json_and_its_bad_input() {
+    let out = shellwave(&["theory", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "k_N_per_m",
+        "ks_N_per_m",
+        "c0_shells_per_s",
+        "cs_shells_per_s",
+        "E_min_J",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    let out = shellwave(&["theory", "--e-in", "300mJ", "--beta", "0.1kg/s", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "c_shells_per_s",
+        "c_small_c_shells_per_s",
+        "w_shells",
+        "N_stop",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    // below E_min: a labelled "no wave", no NaN
+    let out = shellwave(&["theory", "--e-in", "1mJ", "--json"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!text.contains("NaN"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["no_wave"], serde_json::Value::Bool(true));
+    // negative damping, a biased landscape: clear errors
+    for (args, needle) in [
+        (vec!["theory", "--e-in", "300mJ", "--beta=-1"], "beta"),
+        (
+            vec!["theory", "--landscape", "builtin:tunable"],
+            "symmetric",
+        ),
+        (vec!["theory", "--e-in", "3 furlongs"], "furlongs"),
+    ] {
+        let out = shellwave(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(err.to_lowercase().contains(needle), "{args:?}: {err}");
+    }
+}

@@ -1,0 +1,45 @@
+//! The continuum kink theory against the array model (spec section 5).
+//!
+//! Measured with the stand-in landscape (N = 500, beta = 0, L_t = 28 mm):
+//! for E_in/E_min between about 1.3 and 2.4 the discrete speed is 1-2 %
+//! above the exactly solved continuum speed and the width within 3 %.
+//! Closer to E_min the discrete array carries kinks the continuum model
+//! does not (E_in/E_min = 0.99 still launches a 45 shells/s kink): there the
+//! speed deviates by 10 % to more than 100 %. This test pins the regime
+//! where the theory holds and prints the deviation where it does not.
+#![allow(clippy::unwrap_used)]
+
+use shellwave::studies::kink_point;
+
+#[test]
+fn speed_and_width_match_the_continuum_away_from_e_min() {
+    for f in [60.0, 90.0] {
+        let p = kink_point("builtin:paper-standin", 0.028, f, 0.0, 500).unwrap();
+        let ratio = p.E_in_J / p.E_min_J;
+        let (c, ct) = (p.c_discrete.unwrap(), p.c_theory.unwrap());
+        let (w, wt) = (p.w_discrete.unwrap(), p.w_theory.unwrap());
+        println!("f = {f}: E_in/E_min = {ratio:.3}, c = {c:.2} vs {ct:.2}, w = {w:.3} vs {wt:.3}");
+        assert!(
+            ratio > 1.3,
+            "this drive rate should be well above E_min ({ratio})"
+        );
+        assert!((c / ct - 1.0).abs() < 0.03, "speed {c} vs continuum {ct}");
+        assert!((w / wt - 1.0).abs() < 0.05, "width {w} vs continuum {wt}");
+    }
+}
+
+#[test]
+fn near_e_min_the_deviation_is_measured_not_hidden() {
+    let p = kink_point("builtin:paper-standin", 0.028, 18.0, 0.0, 500).unwrap();
+    let ratio = p.E_in_J / p.E_min_J;
+    let c = p.c_discrete.unwrap();
+    // the continuum speed exists (E_in > E_min) but is well below the
+    // discrete one: the discrete array's threshold energy is lower
+    let ct = p.c_theory.unwrap();
+    println!("f = 18: E_in/E_min = {ratio:.4}, c = {c:.2} vs continuum {ct:.2}");
+    assert!(ratio > 1.0 && ratio < 1.05);
+    assert!(c > 1.1 * ct, "expected the documented deviation near E_min");
+    // the width still agrees: the profile is the continuum tanh
+    let (w, wt) = (p.w_discrete.unwrap(), p.w_theory.unwrap());
+    assert!((w / wt - 1.0).abs() < 0.05, "width {w} vs {wt}");
+}
