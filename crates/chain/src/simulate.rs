@@ -121,6 +121,10 @@ impl EventFunctions for Arrivals {
     fn terminal(&self, _k: usize) -> bool {
         false
     }
+    fn component(&self, k: usize) -> Option<(usize, f64)> {
+        // g_k = y[k] - level_k: lets the locator refine on one component
+        Some((k, self.level[k]))
+    }
 }
 
 /// Records energy, time series, arrivals and excursions.
@@ -283,7 +287,7 @@ impl Observer for Recorder<'_> {
         Control::Continue
     }
 
-    fn on_event(&mut self, hit: &EventHit, _y: &[f64]) -> Control {
+    fn on_event_state(&mut self, hit: &EventHit, _state: &mut ode::EventState<'_>) -> Control {
         if !hit.t.is_finite() {
             self.nonfinite_event = true;
             return Control::Continue;

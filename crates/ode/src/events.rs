@@ -17,8 +17,9 @@
 //! non-zero sign is reported at `t_end` (there is no later step to confirm it).
 //!
 //! **Refinement.** Only for detected crossings is the dense output computed, and the root of
-//! `t ↦ g_k(t, dense(t))` on `[t_old, t_new]` is refined by the Illinois variant of regula
-//! falsi (with bisection safeguards) until the bracket is narrower than
+//! `t ↦ g_k(t, dense(t))` (for an event declared through [`EventFunctions::component`]:
+//! `t ↦ dense_i(t) - level`, component `i` alone) on `[t_old, t_new]` is refined by the
+//! Illinois variant of regula falsi (with bisection safeguards) until the bracket is narrower than
 //! `1e-12 · max(|t_old|, |t_new|, |h|) + 1e-300`. The reported time is the bracket end on the
 //! *far* side of the crossing, so `g_k` evaluated at the reported time and state already has
 //! the new sign (or is 0): restarting the integration there does not detect the same crossing
@@ -68,6 +69,51 @@ pub trait EventFunctions {
         let _ = k;
         false
     }
+
+    /// Declares event `k` to be a threshold on one component (default: `None`, a generic
+    /// event function).
+    ///
+    /// `Some((i, level))` declares that `g_k(t, y) = y[i] - level` exactly, for every `t` and
+    /// `y`. The integrator then never calls [`eval`](Self::eval) for event `k`: it takes the
+    /// values at the step ends from the state directly and refines a crossing on component `i`
+    /// of the dense output alone (eight coefficients and an O(1) polynomial per iteration,
+    /// instead of the dense output of the whole state). Since the values are computed as
+    /// `y[i] - level` with the same dense output, the located times, the detected crossings and
+    /// all statistics are identical to those of an `eval` that returns `y[i] - level`.
+    ///
+    /// Queried once per event at the start of every [`integrate`](crate::Dop853::integrate)
+    /// call (the declaration holds for the whole call). A component index `i` outside the
+    /// system is an [`OdeError::InvalidOptions`](crate::OdeError::InvalidOptions).
+    ///
+    /// ```
+    /// use ode::{Direction, EventFunctions};
+    ///
+    /// /// `y[k] - level[k]` for each `k`: arrival of a front at component `k`.
+    /// struct Arrivals {
+    ///     level: Vec<f64>,
+    /// }
+    ///
+    /// impl EventFunctions for Arrivals {
+    ///     fn count(&self) -> usize {
+    ///         self.level.len()
+    ///     }
+    ///     fn eval(&mut self, k: usize, _t: f64, y: &[f64]) -> f64 {
+    ///         y[k] - self.level[k]
+    ///     }
+    ///     fn direction(&self, _k: usize) -> Direction {
+    ///         Direction::Rising
+    ///     }
+    ///     fn component(&self, k: usize) -> Option<(usize, f64)> {
+    ///         Some((k, self.level[k]))
+    ///     }
+    /// }
+    /// # let a = Arrivals { level: vec![0.5] };
+    /// # assert_eq!(a.component(0), Some((0, 0.5)));
+    /// ```
+    fn component(&self, k: usize) -> Option<(usize, f64)> {
+        let _ = k;
+        None
+    }
 }
 
 impl<E: EventFunctions + ?Sized> EventFunctions for &mut E {
@@ -82,6 +128,9 @@ impl<E: EventFunctions + ?Sized> EventFunctions for &mut E {
     }
     fn terminal(&self, k: usize) -> bool {
         (**self).terminal(k)
+    }
+    fn component(&self, k: usize) -> Option<(usize, f64)> {
+        (**self).component(k)
     }
 }
 

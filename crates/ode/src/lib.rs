@@ -12,9 +12,12 @@
 //! * [`Dop853`] — the integrator: [`Dop853::integrate`] (adaptive, with events and an
 //!   observer) and [`Dop853::integrate_fixed`] (constant step, for convergence studies);
 //! * [`EventFunctions`] — scalar functions `g_k(t, y)` whose sign changes are located on the
-//!   dense output (see [`events`] for the exact rules);
+//!   dense output (see [`events`] for the exact rules); thresholds `y[i] - level` declared
+//!   through [`EventFunctions::component`] are located on component `i` alone;
 //! * [`Observer`] / [`StepView`] — a callback after every step with lazy access to the
-//!   [`DenseOutput`]; [`Grid`] records the solution at given output times;
+//!   [`DenseOutput`] (of all components, or of single ones with
+//!   [`StepView::component_at`]), and at every event with the state, or lazily an
+//!   [`EventState`]; [`Grid`] records the solution at given output times;
 //! * [`problems`] — reference problems (Arenstorf, Pleiades, Van der Pol, …) and a checker.
 //!
 //! Each `integrate` call is a fresh start (new `f(t0)`, HINIT and controller state), as after a
@@ -66,7 +69,7 @@ pub mod tableau;
 pub use dense::DenseOutput;
 pub use error::OdeError;
 pub use events::{Direction, EventFunctions, EventHit, FnEvent, NoEvents};
-pub use observer::{Control, Grid, NoObserver, Observer, StepView};
+pub use observer::{Control, EventState, Grid, NoObserver, Observer, StepView};
 pub use options::Options;
 pub use stepper::{Dop853, Outcome, Stats, Status};
 pub use system::{FnSystem, OdeSystem};

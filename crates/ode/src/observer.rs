@@ -7,7 +7,9 @@
 //! there (a zero-length truncated step is not shown).
 //!
 //! [`StepView::dense`] gives the 7th-order dense output of the step; the three extra stages are
-//! computed only when it is first requested in a step.
+//! computed only when it is first requested in a step. [`StepView::component_at`] and
+//! [`EventState::component`] give single components without computing the dense output of the
+//! whole state.
 
 use crate::dense::{DenseOutput, DenseSource};
 use crate::EventHit;
@@ -35,6 +37,21 @@ pub trait Observer {
         let _ = (hit, y);
         Control::Continue
     }
+
+    /// What the integrator calls for each reported event; the default calls
+    /// [`on_event`](Self::on_event) with the full state [`EventState::y`].
+    ///
+    /// Override it instead of `on_event` to receive the state lazily: for an event strictly
+    /// inside a step the full state is then computed only if [`EventState::y`] is called
+    /// (it needs the dense output of every component), and [`EventState::component`] costs
+    /// O(1). An observer that does not look at the state at all saves the dense output of the
+    /// whole state in every step with an event (with events declared through
+    /// [`EventFunctions::component`](crate::EventFunctions::component)). Values and
+    /// statistics are the same either way.
+    fn on_event_state(&mut self, hit: &EventHit, state: &mut EventState<'_>) -> Control {
+        let y = state.y();
+        self.on_event(hit, y)
+    }
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
@@ -43,6 +60,9 @@ impl<O: Observer + ?Sized> Observer for &mut O {
     }
     fn on_event(&mut self, hit: &EventHit, y: &[f64]) -> Control {
         (**self).on_event(hit, y)
+    }
+    fn on_event_state(&mut self, hit: &EventHit, state: &mut EventState<'_>) -> Control {
+        (**self).on_event_state(hit, state)
     }
 }
 
@@ -60,6 +80,15 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
     fn on_event(&mut self, hit: &EventHit, y: &[f64]) -> Control {
         let a = self.0.on_event(hit, y);
         let b = self.1.on_event(hit, y);
+        if a == Control::Stop || b == Control::Stop {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+    fn on_event_state(&mut self, hit: &EventHit, state: &mut EventState<'_>) -> Control {
+        let a = self.0.on_event_state(hit, state);
+        let b = self.1.on_event_state(hit, state);
         if a == Control::Stop || b == Control::Stop {
             Control::Stop
         } else {
@@ -116,9 +145,26 @@ impl StepView<'_> {
         self.src.get()
     }
 
-    /// Whether the dense output of this step has already been computed.
+    /// Whether the dense output of this step has already been computed, i.e. its three extra
+    /// stages (by an earlier request or by the location of an event): asking for it costs no
+    /// more right-hand-side calls.
     pub fn dense_ready(&self) -> bool {
         self.src.is_ready()
+    }
+
+    /// Component `i` of the state at `t` in `[t_old, t]`: the exact step-end values at the
+    /// ends, dense output inside — bit-identical to component `i` of
+    /// [`state_at`](Self::state_at), but computing only the dense-output coefficients of
+    /// component `i` (the three extra stages are computed on first use, as for
+    /// [`dense`](Self::dense)).
+    pub fn component_at(&mut self, i: usize, t: f64) -> f64 {
+        if t == self.t {
+            self.y[i]
+        } else if t == self.t_old {
+            self.y_old[i]
+        } else {
+            self.src.component(i, t)
+        }
     }
 
     /// State at `t` in `[t_old, t]`: the exact step-end values at the ends, dense output inside.
@@ -130,6 +176,72 @@ impl StepView<'_> {
         } else {
             self.src.get().eval(t, out);
         }
+    }
+}
+
+/// Where the state at an event lives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StateAt {
+    /// At the start of the step.
+    Old,
+    /// At the end of the step.
+    New,
+    /// Strictly inside the step (dense output).
+    Event,
+}
+
+/// The state at a reported event, handed to [`Observer::on_event_state`] and computed on
+/// demand.
+pub struct EventState<'a> {
+    pub(crate) t: f64,
+    pub(crate) at: StateAt,
+    pub(crate) y_old: &'a [f64],
+    pub(crate) y_new: &'a [f64],
+    /// Full state at `t` when `at == Event` (valid once `computed`).
+    pub(crate) y_event: &'a mut [f64],
+    pub(crate) computed: bool,
+    pub(crate) src: DenseSource<'a>,
+}
+
+impl EventState<'_> {
+    /// Time of the event.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Makes the full state at an event inside the step available.
+    pub(crate) fn compute(&mut self) {
+        if self.at == StateAt::Event && !self.computed {
+            self.src.get().eval(self.t, self.y_event);
+            self.computed = true;
+        }
+    }
+
+    /// The full state at the event (at an event strictly inside the step computed on first
+    /// call, from the dense output of all components).
+    pub fn y(&mut self) -> &[f64] {
+        self.compute();
+        match self.at {
+            StateAt::Old => self.y_old,
+            StateAt::New => self.y_new,
+            StateAt::Event => self.y_event,
+        }
+    }
+
+    /// Component `i` of the state at the event, bit-identical to `y()[i]`, computing only the
+    /// dense output of component `i` if the full state has not been computed.
+    pub fn component(&mut self, i: usize) -> f64 {
+        match self.at {
+            StateAt::Old => self.y_old[i],
+            StateAt::New => self.y_new[i],
+            StateAt::Event if self.computed => self.y_event[i],
+            StateAt::Event => self.src.component(i, self.t),
+        }
+    }
+
+    /// Dimension of the state.
+    pub fn dim(&self) -> usize {
+        self.y_new.len()
     }
 }
 

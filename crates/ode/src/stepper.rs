@@ -20,9 +20,12 @@
 use crate::controller::{self, Atol, Controller, Decision};
 use crate::dense::{DenseOutput, DenseSource};
 use crate::events::{locate_root, root_tolerance, sign_of};
-use crate::observer::{Control, Observer, StepView};
+use crate::observer::{Control, EventState, Observer, StateAt, StepView};
 use crate::tableau::{A, B, BHH, C, E5};
 use crate::{EventFunctions, EventHit, OdeError, OdeSystem, Options};
+
+/// Marker in [`Workspace::comp`] of an event without a component declaration.
+const GENERIC: usize = usize::MAX;
 
 /// Consecutive trial steps with non-finite values after which
 /// [`OdeError::NonFinite`] is returned (each retry shrinks `h` by `fac_min`).
@@ -103,6 +106,9 @@ pub(crate) struct Workspace {
     y_event: Vec<f64>,
     /// Dense-output evaluations inside the root finder.
     scratch: Vec<f64>,
+    /// Per event: `(i, level)` when declared as `y[i] - level`
+    /// ([`EventFunctions::component`]), `(GENERIC, _)` otherwise.
+    comp: Vec<(usize, f64)>,
     /// Event values at the start / end of the current step, and last non-zero signs.
     g_old: Vec<f64>,
     g_new: Vec<f64>,
@@ -119,6 +125,7 @@ impl Workspace {
             y_new: vec![0.0; n],
             y_event: vec![0.0; n],
             scratch: vec![0.0; n],
+            comp: Vec::new(),
             g_old: Vec::new(),
             g_new: Vec::new(),
             sigma: Vec::new(),
@@ -188,44 +195,107 @@ impl Workspace {
         atol: Atol<'_>,
         nc: usize,
     ) -> f64 {
+        match atol {
+            Atol::Scalar(a) => self.solution_and_error_with::<false>(y, h, rtol, a, &[], nc),
+            Atol::Vector(v) => self.solution_and_error_with::<true>(y, h, rtol, 0.0, v, nc),
+        }
+    }
+
+    /// [`solution_and_error`](Self::solution_and_error) with the absolute tolerance
+    /// `atol_v[i]` (`VECTOR`) or `atol_s`.
+    ///
+    /// The components are processed in blocks: first `y_new` and the squared scaled
+    /// estimators of a block, element-wise (so that the compiler can vectorise the divisions),
+    /// then the two sums over the block in component order — the same operations in the same
+    /// order as one loop over the components, hence the same rounding.
+    #[inline(always)]
+    fn solution_and_error_with<const VECTOR: bool>(
+        &mut self,
+        y: &[f64],
+        h: f64,
+        rtol: f64,
+        atol_s: f64,
+        atol_v: &[f64],
+        nc: usize,
+    ) -> f64 {
+        const BLOCK: usize = 16;
         let n = y.len();
         let k = &self.k;
         let (k0, k5, k6, k7) = (&k[0][..n], &k[5][..n], &k[6][..n], &k[7][..n]);
         let (k8, k9, k10, k11) = (&k[8][..n], &k[9][..n], &k[10][..n], &k[11][..n]);
         let y_new = &mut self.y_new[..n];
-        let bsum = |i: usize| {
-            B[0] * k0[i]
-                + B[5] * k5[i]
-                + B[6] * k6[i]
-                + B[7] * k7[i]
-                + B[8] * k8[i]
-                + B[9] * k9[i]
-                + B[10] * k10[i]
-                + B[11] * k11[i]
-        };
+        let atol_v = if VECTOR { &atol_v[..nc] } else { atol_v };
         let mut err5 = 0.0;
         let mut err3 = 0.0;
-        for i in 0..nc {
-            let b = bsum(i);
-            let yn = y[i] + h * b;
-            y_new[i] = yn;
-            let sk = atol.get(i) + rtol * y[i].abs().max(yn.abs());
-            let e3 = b - BHH[0] * k0[i] - BHH[1] * k8[i] - BHH[2] * k11[i];
-            let q = e3 / sk;
-            err3 += q * q;
-            let e5 = E5[0] * k0[i]
-                + E5[5] * k5[i]
-                + E5[6] * k6[i]
-                + E5[7] * k7[i]
-                + E5[8] * k8[i]
-                + E5[9] * k9[i]
-                + E5[10] * k10[i]
-                + E5[11] * k11[i];
-            let q = e5 / sk;
-            err5 += q * q;
+        let mut sq3 = [0.0; BLOCK];
+        let mut sq5 = [0.0; BLOCK];
+        let mut start = 0;
+        while start < nc {
+            let len = BLOCK.min(nc - start);
+            let r = start..start + len;
+            let (y, yn) = (&y[r.clone()], &mut y_new[r.clone()]);
+            let (k0, k5, k6, k7) = (
+                &k0[r.clone()],
+                &k5[r.clone()],
+                &k6[r.clone()],
+                &k7[r.clone()],
+            );
+            let (k8, k9) = (&k8[r.clone()], &k9[r.clone()]);
+            let (k10, k11) = (&k10[r.clone()], &k11[r.clone()]);
+            let av = if VECTOR { &atol_v[r] } else { atol_v };
+            let (sq3, sq5) = (&mut sq3[..len], &mut sq5[..len]);
+            for j in 0..len {
+                let b = B[0] * k0[j]
+                    + B[5] * k5[j]
+                    + B[6] * k6[j]
+                    + B[7] * k7[j]
+                    + B[8] * k8[j]
+                    + B[9] * k9[j]
+                    + B[10] * k10[j]
+                    + B[11] * k11[j];
+                let ynj = y[j] + h * b;
+                yn[j] = ynj;
+                let a = if VECTOR { av[j] } else { atol_s };
+                let sk = a + rtol * y[j].abs().max(ynj.abs());
+                let e3 = b - BHH[0] * k0[j] - BHH[1] * k8[j] - BHH[2] * k11[j];
+                let q = e3 / sk;
+                sq3[j] = q * q;
+                let e5 = E5[0] * k0[j]
+                    + E5[5] * k5[j]
+                    + E5[6] * k6[j]
+                    + E5[7] * k7[j]
+                    + E5[8] * k8[j]
+                    + E5[9] * k9[j]
+                    + E5[10] * k10[j]
+                    + E5[11] * k11[j];
+                let q = e5 / sk;
+                sq5[j] = q * q;
+            }
+            for (&s3, &s5) in sq3.iter().zip(sq5.iter()) {
+                err3 += s3;
+                err5 += s5;
+            }
+            start += len;
         }
-        for i in nc..n {
-            y_new[i] = y[i] + h * bsum(i);
+        let r = nc..n;
+        let (y, yn) = (&y[r.clone()], &mut y_new[r.clone()]);
+        let (k0, k5, k6, k7) = (
+            &k0[r.clone()],
+            &k5[r.clone()],
+            &k6[r.clone()],
+            &k7[r.clone()],
+        );
+        let (k8, k9, k10, k11) = (&k8[r.clone()], &k9[r.clone()], &k10[r.clone()], &k11[r]);
+        for j in 0..yn.len() {
+            let b = B[0] * k0[j]
+                + B[5] * k5[j]
+                + B[6] * k6[j]
+                + B[7] * k7[j]
+                + B[8] * k8[j]
+                + B[9] * k9[j]
+                + B[10] * k10[j]
+                + B[11] * k11[j];
+            yn[j] = y[j] + h * b;
         }
         controller::combine_error(h, err5, err3, nc)
     }
@@ -252,16 +322,19 @@ pub(crate) fn combo<const M: usize>(
     }
 }
 
+/// Whether every value is finite.
+///
+/// `x * 0` is `±0` for finite `x` and NaN for an infinity or NaN, and a NaN stays in a sum:
+/// eight independent sums of `x * 0` (which vectorise) are finite exactly when every `x` is.
 fn all_finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
-
-/// Where the state at the end of a (possibly truncated) step lives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum StateAt {
-    Old,
-    New,
-    Event,
+    let mut acc = [0.0f64; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += x * 0.0;
+        }
+    }
+    acc.iter().all(|a| a.is_finite()) && chunks.remainder().iter().all(|x| x.is_finite())
 }
 
 enum StepEnd {
@@ -503,14 +576,29 @@ impl Dop853 {
             }
         };
 
-        // event values at t0
+        // event declarations and values at t0
         let ne = events.count();
+        ws.comp.clear();
         ws.g_old.clear();
         ws.g_new.clear();
         ws.sigma.clear();
         ws.g_new.resize(ne, 0.0);
         for idx in 0..ne {
-            let g = events.eval(idx, t0, y);
+            let comp = match events.component(idx) {
+                Some((i, level)) if i < n => (i, level),
+                Some((i, _)) => {
+                    return Err(OdeError::InvalidOptions(format!(
+                        "event {idx} is declared on component {i}, but the system has {n} \
+                         components"
+                    )))
+                }
+                None => (GENERIC, 0.0),
+            };
+            ws.comp.push(comp);
+            let g = match comp {
+                (GENERIC, _) => events.eval(idx, t0, y),
+                (i, level) => y[i] - level,
+            };
             ws.g_old.push(g);
             ws.sigma.push(sign_of(g));
         }
@@ -669,6 +757,7 @@ where
         y_new,
         y_event,
         scratch,
+        comp,
         g_old,
         g_new,
         sigma,
@@ -688,8 +777,17 @@ where
     // 1. detection (one evaluation per event function) and location
     hits.clear();
     let tol = root_tolerance(t_old, t_new, h);
-    for idx in 0..g_old.len() {
-        let g1 = events.eval(idx, t_new, y_new);
+    // plain slices of equal length: no reloads of the vectors' headers inside the loop
+    let ne = g_old.len();
+    let (comp, g_old) = (&comp[..ne], &g_old[..ne]);
+    let (g_new, sigma) = (&mut g_new[..ne], &mut sigma[..ne]);
+    for idx in 0..ne {
+        let (ci, level) = comp[idx];
+        let g1 = if ci == GENERIC {
+            events.eval(idx, t_new, y_new)
+        } else {
+            y_new[ci] - level
+        };
         g_new[idx] = g1;
         let s1 = sign_of(g1);
         let s_ref = sigma[idx];
@@ -698,6 +796,17 @@ where
             if events.direction(idx).allows(rising) {
                 let t_hit = if g_old[idx] == 0.0 {
                     t_old // crossed through an exact zero at the end of the previous step
+                } else if ci != GENERIC {
+                    // y[ci] - level on component ci of the dense output alone (the same
+                    // values as the generic path below, bit for bit)
+                    locate_root(
+                        |tau| src.component(ci, tau) - level,
+                        t_old,
+                        g_old[idx],
+                        t_new,
+                        g1,
+                        tol,
+                    )
                 } else {
                     let d = src.get();
                     locate_root(
@@ -740,23 +849,33 @@ where
 
     // 2. report in time order; stop at the first terminal event
     let mut stop: Option<(f64, Status, StateAt)> = None;
+    let mut y_event: &mut [f64] = y_event;
     for hit in hits.iter() {
         let at = if hit.t == t_new {
             StateAt::New
         } else if hit.t == t_old {
             StateAt::Old
         } else {
-            src.get().eval(hit.t, y_event);
             StateAt::Event
         };
         found.push(*hit);
-        let y_hit: &[f64] = match at {
-            StateAt::Old => y_old,
-            StateAt::New => y_new,
-            StateAt::Event => y_event,
+        // the state at the event is computed only if the observer asks for it (or we stop)
+        let mut state = EventState {
+            t: hit.t,
+            at,
+            y_old,
+            y_new,
+            y_event,
+            computed: false,
+            src,
         };
-        let control = observer.on_event(hit, y_hit);
-        if events.terminal(hit.index) {
+        let control = observer.on_event_state(hit, &mut state);
+        let terminal = events.terminal(hit.index);
+        if terminal || control == Control::Stop {
+            state.compute();
+        }
+        EventState { y_event, src, .. } = state;
+        if terminal {
             stop = Some((hit.t, Status::TerminalEvent(hit.index), at));
             break;
         }
@@ -789,5 +908,28 @@ where
     match stop {
         None => StepEnd::Continue,
         Some((t, status, at)) => StepEnd::Stop { t, status, at },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_finite_finds_every_non_finite_value() {
+        for n in [0, 1, 7, 8, 9, 16, 23, 64, 65] {
+            let v: Vec<f64> = (0..n).map(|i| (i as f64 - 3.0) * 1e300).collect();
+            assert!(all_finite(&v), "n = {n}");
+            let extremes = [f64::MAX, -f64::MAX, f64::MIN_POSITIVE, -0.0, 5e-324];
+            let w: Vec<f64> = (0..n).map(|i| extremes[i % extremes.len()]).collect();
+            assert!(all_finite(&w), "n = {n}");
+            for pos in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut u = v.clone();
+                    u[pos] = bad;
+                    assert!(!all_finite(&u), "n = {n}, pos = {pos}, {bad}");
+                }
+            }
+        }
     }
 }

@@ -271,3 +271,108 @@ fn grid_with_projection() {
         assert!((q - t.sin()).abs() < 1e-11, "t = {t}: {q}");
     }
 }
+
+/// Per step, in turn: single components first (lazy coefficients of those components), then
+/// the full state; the full state first; single components only. Checks bit-identity.
+#[derive(Default)]
+struct ComponentChecker {
+    steps: usize,
+    compared: usize,
+}
+
+impl Observer for ComponentChecker {
+    fn on_step(&mut self, step: &mut StepView<'_>) -> Control {
+        let n = step.y().len();
+        let (t_old, t) = (step.t_old(), step.t());
+        let times: Vec<f64> = (0..=8)
+            .map(|j| t_old + (t - t_old) * f64::from(j) / 8.0)
+            .chain([t_old, t]) // the exact ends
+            .collect();
+        let mode = self.steps % 3;
+        self.steps += 1;
+        let lazy = |step: &mut StepView<'_>| -> Vec<Vec<u64>> {
+            times
+                .iter()
+                .map(|&tau| {
+                    (0..n)
+                        .map(|i| step.component_at(i, tau).to_bits())
+                        .collect()
+                })
+                .collect()
+        };
+        let full = |step: &mut StepView<'_>| -> Vec<Vec<u64>> {
+            let mut out = vec![0.0; n];
+            times
+                .iter()
+                .map(|&tau| {
+                    step.state_at(tau, &mut out);
+                    out.iter().map(|x| x.to_bits()).collect()
+                })
+                .collect()
+        };
+        match mode {
+            0 => {
+                assert!(!step.dense_ready());
+                // one component, then all of them one by one, then the full state
+                let first = step.component_at(1, times[3]);
+                assert!(step.dense_ready(), "the extra stages are computed");
+                let a = lazy(step);
+                assert_eq!(a[3][1], first.to_bits());
+                let b = full(step);
+                assert_eq!(a, b);
+                // and the public dense output agrees component-wise too
+                let d = step.dense();
+                for (&tau, row) in times[1..8].iter().zip(&b[1..8]) {
+                    for (i, &bits) in row.iter().enumerate() {
+                        assert_eq!(d.eval_component(i, tau).to_bits(), bits);
+                    }
+                }
+            }
+            1 => {
+                let b = full(step);
+                let a = lazy(step);
+                assert_eq!(a, b);
+            }
+            _ => {
+                let a = lazy(step);
+                let again = lazy(step);
+                assert_eq!(a, again, "cached coefficients give the same values");
+            }
+        }
+        self.compared += times.len() * n;
+        Control::Continue
+    }
+}
+
+#[test]
+fn single_components_are_bit_identical_to_the_full_dense_output() {
+    for backward in [false, true] {
+        let mut checker = ComponentChecker::default();
+        let mut y = Arenstorf::Y0;
+        let mut solver = Dop853::new(4, Options::with_tolerances(1e-9, 1e-9)).unwrap();
+        let t_end = if backward {
+            -Arenstorf::PERIOD
+        } else {
+            Arenstorf::PERIOD
+        };
+        let out = solver
+            .integrate(
+                &mut Arenstorf::default(),
+                0.0,
+                &mut y,
+                t_end,
+                &mut NoEvents,
+                &mut checker,
+            )
+            .unwrap();
+        assert_eq!(checker.steps, out.stats.accepted_steps);
+        assert!(checker.compared > 1000);
+        // single components cost the same three extra stages as the full dense output
+        assert_eq!(out.stats.dense_evaluations, out.stats.accepted_steps);
+        let s = out.stats;
+        assert_eq!(
+            s.rhs_evaluations,
+            2 + 12 * s.accepted_steps + 11 * s.rejected_steps + 3 * s.dense_evaluations
+        );
+    }
+}
