@@ -46,10 +46,10 @@ pub const FIGURES: &[(&str, &str)] = &[
 pub const KINK_RATES: [f64; 8] = [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0];
 /// Drive rates of the N_stop sweep, 1/s.
 pub const NSTOP_RATES: [f64; 12] = [
-    9.0, 10.0, 11.0, 12.5, 14.0, 16.0, 18.0, 21.0, 24.0, 28.0, 33.0, 40.0,
+    14.0, 18.0, 22.0, 27.0, 33.0, 40.0, 50.0, 60.0, 75.0, 90.0, 110.0, 135.0,
 ];
 /// Damping values of the N_stop sweep, kg/s.
-pub const NSTOP_BETAS: [f64; 5] = [0.03, 0.05, 0.08, 0.12, 0.2];
+pub const NSTOP_BETAS: [f64; 5] = [0.05, 0.08, 0.12, 0.2, 0.3];
 
 /// One point of a kink sweep.
 #[derive(Debug, Clone)]
@@ -92,6 +92,11 @@ pub fn kink_sweep(
     for (k, e) in &info.failed {
         eprintln!("warning: sweep point {k} failed: {e}");
     }
+    let summary = file.with_extension("summary.json");
+    crate::output::write_json(
+        &serde_json::json!({ "file": file, "sweep": info, "points": recs.len() }),
+        &summary,
+    )?;
     Ok(recs)
 }
 
@@ -244,13 +249,36 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                         .collect();
                     groups.push((label.to_string(), pts, model_for(spec, *lt)?));
                 }
+                let pts: Vec<&crate::studies::KinkPoint> =
+                    groups.iter().flat_map(|g| g.1.iter()).collect();
+                let dev = |lo: f64, hi: f64, width: bool| {
+                    pts.iter()
+                        .filter(|r| (lo..hi).contains(&(r.E_in_J / r.E_min_J)))
+                        .filter_map(|r| match width {
+                            false => r.c_discrete.zip(r.c_theory),
+                            true => r.w_discrete.zip(r.w_theory),
+                        })
+                        .map(|(d, t)| (d / t - 1.0).abs())
+                        .fold(0.0, f64::max)
+                };
                 let figs = [
                     theory::kink_versus_energy(
                         &groups,
                         false,
                         "Kink speed (N = 500, beta = 0; stand-in landscapes)",
-                    ),
-                    theory::kink_versus_energy(&groups, true, "Kink width"),
+                    )
+                    .caption(format!(
+                        "Largest |c_discrete/c_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.0} % for \
+                         1 < E_in/E_min < 1.3 (near E_min, where w >= 5 shells, the array launches faster \
+                         kinks than the continuum predicts).",
+                        100.0 * dev(1.3, 10.0, false),
+                        100.0 * dev(1.0, 1.3, false)
+                    )),
+                    theory::kink_versus_energy(&groups, true, "Kink width").caption(format!(
+                        "Largest |w_discrete/w_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.1} % below.",
+                        100.0 * dev(1.3, 10.0, true),
+                        100.0 * dev(1.0, 1.3, true)
+                    )),
                 ];
                 rendered(
                     plot::render_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?,
@@ -309,10 +337,27 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                     )
                 })
                 .collect();
+            let dev = |lo: f64, hi: f64| {
+                recs.iter()
+                    .filter(|r| (lo..hi).contains(&(r.E_in_J / r.E_min_J)))
+                    .filter_map(|r| {
+                        r.n_stop_theory
+                            .map(|t| (r.reached as f64 - r.front_at_e_in) / t - 1.0)
+                    })
+                    .map(f64::abs)
+                    .fold(0.0, f64::max)
+            };
             let fig = theory::n_stop(
                 &groups,
                 "N_stop versus input energy (N = 500; stand-in landscape)",
-            );
+            )
+            .caption(format!(
+                "Discrete N_stop counted from where E_in is measured. Largest |discrete/continuum - 1|: \
+                 {:.0} % for 1.15 <= E_in/E_min < 1.6, {:.0} % for 1 < E_in/E_min < 1.15 (the array \
+                 carries kinks below the continuum E_min).",
+                100.0 * dev(1.15, 1.6),
+                100.0 * dev(1.0, 1.15)
+            ));
             rendered(plot::render(&fig, &out.join("fig13-nstop"))?, &mut files);
         }
         other => bail!(
