@@ -10,7 +10,7 @@ use chain::{simulate, Direction, Excitation};
 use landscape::{Interpolation, Landscape};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
-use theory::{AirSpring, FitRange, KinkModel};
+use theory::{AirSpring, KinkModel};
 
 /// One launched kink in a long undamped (or lightly damped) array, with
 /// the theory's prediction for the measured input energy.
@@ -62,11 +62,11 @@ impl SweepRecord for KinkPoint {
 }
 
 /// Continuum model of a landscape in a tube of length `lt` (paper coupling,
-/// R = 25.4 mm, m from the landscape or 30 g, default k fit range).
+/// R = 25.4 mm, m from the landscape or 30 g, the kink-consistent k fit).
 pub fn kink_model(land: &Landscape, lt: f64) -> Result<KinkModel> {
     let air = AirSpring::tube(0.0254, lt, chain::P_ATM, theory::Coupling::Paper)?;
-    let kf = theory::fit_k(land, &air, FitRange::default())?;
     let ks = theory::fit_ks(land)?;
+    let kf = theory::fit_k_kink(land, &air, ks.ks)?;
     Ok(KinkModel::new(
         kf.k,
         ks.ks,

@@ -1,12 +1,13 @@
 //! The continuum kink theory against the array model (spec section 5).
 //!
-//! Measured with the stand-in landscape (N = 500, beta = 0, L_t = 28 mm):
-//! for E_in/E_min between about 1.3 and 2.4 the discrete speed is 1-2 %
-//! above the exactly solved continuum speed and the width within 3 %.
-//! Closer to E_min the discrete array carries kinks the continuum model
-//! does not (E_in/E_min = 0.99 still launches a 45 shells/s kink): there the
-//! speed deviates by 10 % to more than 100 %. This test pins the regime
-//! where the theory holds and prints the deviation where it does not.
+//! Measured with the stand-in landscape (N = 500, beta = 0, L_t = 28 mm,
+//! kink-consistent k fit): for E_in/E_min between about 1.3 and 2.4 the
+//! discrete speed is 1.5-3 % above the exactly solved continuum speed and
+//! the width within 5 %. Closer to E_min the widths agree to 0.4 % but the
+//! speed, which varies like sqrt(E_in/E_min - 1) there, deviates by 10 % to
+//! 200 %: E_in/E_min = 1.001 still launches a 45 shells/s kink. This test
+//! pins the regime where the theory holds and the deviation where it does
+//! not.
 #![allow(clippy::unwrap_used)]
 
 use shellwave::studies::kink_point;

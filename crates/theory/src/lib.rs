@@ -32,7 +32,8 @@ mod summary;
 pub use dissipation::{ContinuumPoint, ShellState};
 pub use error::TheoryError;
 pub use fit::{
-    fit_k, fit_ks, AirSpring, Coupling, EnergySample, FitRange, ForceSample, KFit, KsFit, P_ATM,
+    fit_k, fit_k_kink, fit_ks, AirSpring, Coupling, EnergySample, FitRange, ForceSample, KFit,
+    KsFit, P_ATM,
 };
 pub use kink::KinkModel;
 pub use summary::{summary, TheorySummary, SYMMETRY_TOLERANCE};

@@ -23,7 +23,7 @@
 //! `serde_json` writes it as `null`; TOML writes `inf`).
 
 use crate::error::{non_negative, positive};
-use crate::fit::{fit_k, fit_ks, AirSpring, Coupling, FitRange};
+use crate::fit::{fit_k, fit_k_kink, fit_ks, AirSpring, Coupling, FitRange};
 use crate::kink::KinkModel;
 use crate::TheoryError;
 use landscape::Landscape;
@@ -43,7 +43,8 @@ pub struct TheorySummary {
     pub stand_in: bool,
     /// tube coupling used for the `k` fit
     pub coupling: Coupling,
-    /// half-width of the `k` fit range, m
+    /// upper end of the `k` fit range, m (the range is `[0, d]` for the
+    /// default kink-consistent fit, `[-d, d]` for an explicit symmetric one)
     pub fit_delta_max_m: f64,
     /// least-squares air-spring stiffness `k`, N/m
     pub k_N_per_m: f64,
@@ -97,7 +98,9 @@ pub struct TheorySummary {
 /// Fit `k` and `k_s`, then evaluate the kink theory (see the module docs).
 ///
 /// * `m` — shell mass, kg;
-/// * `fit_range` — range of the `k` fit;
+/// * `fit_range` — range of the `k` fit; with `delta_max = None` the
+///   kink-consistent fit [`fit_k_kink`] is used (the default), with a value
+///   the symmetric fit over `[-d, d]` (or `[0, d]` if `one_sided`);
 /// * `e_in` — input energy, J (optional);
 /// * `beta` — damping, kg/s (optional, `>= 0`; used only with `e_in`);
 /// * `allow_asymmetric` — accept a biased landscape (module docs).
@@ -125,8 +128,13 @@ pub fn summary(
     if !allow_asymmetric && release.abs() > SYMMETRY_TOLERANCE * barrier {
         return Err(TheoryError::Asymmetric { release, barrier });
     }
-    let kf = fit_k(landscape, air, fit_range)?;
     let ksf = fit_ks(landscape)?;
+    // no explicit range: the kink-consistent fit (compression side, up to
+    // the steepest neighbour difference of the standing kink)
+    let kf = match fit_range.delta_max {
+        None => fit_k_kink(landscape, air, ksf.ks)?,
+        Some(_) => fit_k(landscape, air, fit_range)?,
+    };
     let model = KinkModel::new(kf.k, ksf.ks, m, h)?;
     let mut s = TheorySummary {
         landscape: landscape.label.clone(),

@@ -41,16 +41,37 @@ fn stand_in_numbers() {
     let e_in = 2.0 * km.e_min();
     let c = km.speed(e_in).unwrap();
     let beta = 0.1;
+    // an explicit +-H range: the symmetric fit above
     let s = summary(
         &l,
         &air(),
         M,
-        FitRange::default(),
+        FitRange::with_delta_max(l.half_travel()),
         Some(e_in),
         Some(beta),
         false,
     )
     .unwrap();
+    // no range: the kink-consistent fit over the compression side
+    let kink = theory::fit_k_kink(&l, &air(), ksf.ks).unwrap();
+    let d = summary(&l, &air(), M, FitRange::default(), None, None, false).unwrap();
+    assert_eq!(d.k_N_per_m, kink.k);
+    let w0 = (2.0 * kink.k / ksf.ks).sqrt();
+    assert_relative_eq!(
+        kink.delta_max,
+        2.0 * l.half_travel() * (0.5 / w0).tanh(),
+        max_relative = 1e-9
+    );
+    assert!(
+        kink.k > kink.k_lin && kink.k < kf.k,
+        "compression stiffens the gas: {}",
+        kink.k
+    );
+    println!(
+        "  kink-consistent k = {:.3} N/m over [0, {:.3} mm]",
+        kink.k,
+        kink.delta_max * 1e3
+    );
     println!("stand-in {SPEC}, m = {M} kg, R = {R} m, L_t = {L_T} m, paper coupling");
     println!(
         "  k fit (+-H) = {:.3} N/m, k_lin = {:.3} N/m, rms rel {:.4}",

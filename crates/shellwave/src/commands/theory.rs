@@ -18,7 +18,8 @@ pub struct TheoryArgs {
     /// input energy of the kink, e.g. 300mJ (enables c, w and, with --beta, N_stop)
     #[arg(long)]
     pub e_in: Option<String>,
-    /// half-width of the k fit over relative pole displacement, e.g. 3mm (default: H)
+    /// half-width d of a symmetric k fit over relative pole displacement [-d, d], e.g. 15mm
+    /// (default: the kink-consistent fit over the compression range a kink front meets)
     #[arg(long)]
     pub fit_range: Option<String>,
     /// accept a biased (asymmetric) landscape; the theory assumes symmetric shells
@@ -98,7 +99,7 @@ pub fn run(args: TheoryArgs) -> Result<()> {
         s.coupling
     );
     println!(
-        "  k   = {:.1} N/m (fit over |du| <= {:.2} mm, rms {:.1e}; linearised {:.1} N/m)",
+        "  k   = {:.1} N/m (fit up to du = {:.2} mm, rms {:.1e}; linearised {:.1} N/m)",
         s.k_N_per_m,
         s.fit_delta_max_m * 1e3,
         s.k_fit_rms_relative,

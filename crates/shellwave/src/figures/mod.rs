@@ -199,14 +199,19 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 ::chain::P_ATM,
                 ::theory::Coupling::Paper,
             )?;
-            let k = ::theory::fit_k(&land, &air, ::theory::FitRange::default())?;
             let ks = ::theory::fit_ks(&land)?;
+            let k = ::theory::fit_k(&land, &air, ::theory::FitRange::default())?;
+            let k_kink = ::theory::fit_k_kink(&land, &air, ks.ks)?;
             let rec_dir = out.join("records");
             std::fs::create_dir_all(&rec_dir)?;
-            crate::output::write_json(&(&k, &ks), &rec_dir.join("fig10.json"))?;
+            crate::output::write_json(&(&k, &k_kink, &ks), &rec_dir.join("fig10.json"))?;
             let note = if land.stand_in { " (stand-in)" } else { "" };
             let figs = [
-                theory::interaction_force(&k, &format!("Air-spring force, L_t = 28 mm{note}")),
+                theory::interaction_force(
+                    &k,
+                    &k_kink,
+                    &format!("Air-spring force, L_t = 28 mm{note}"),
+                ),
                 theory::quartic_fit(&ks, &format!("Quartic fit of {}{note}", land.label)),
             ];
             rendered(

@@ -7,7 +7,7 @@ use plot::{Figure, Series};
 use theory::{KFit, KinkModel, KsFit};
 
 /// Item 10, left: the nonlinear interaction force and its linear fit.
-pub fn interaction_force(k: &KFit, title: &str) -> Figure {
+pub fn interaction_force(k: &KFit, k_kink: &KFit, title: &str) -> Figure {
     let d: Vec<f64> = k.samples.iter().map(|s| s.delta * 1e3).collect();
     let mut fig = Figure::new(
         title,
@@ -43,11 +43,25 @@ pub fn interaction_force(k: &KFit, title: &str) -> Figure {
     );
     fig.push(
         Series::line(
-            format!("linear fit k = {:.0} N/m", k.k),
-            d,
+            format!("fit over +-H: k = {:.0} N/m", k.k),
+            d.clone(),
             k.samples.iter().map(|s| s.linear).collect::<Vec<_>>(),
         )
         .color(1),
+    );
+    let kink: Vec<f64> = k.samples.iter().map(|s| k_kink.k * s.delta).collect();
+    fig.push(
+        Series::line(
+            format!(
+                "kink-consistent fit over 0..{:.1} mm: k = {:.0} N/m",
+                k_kink.delta_max * 1e3,
+                k_kink.k
+            ),
+            d,
+            kink,
+        )
+        .color(2)
+        .dashed(),
     );
     fig
 }
