@@ -23,6 +23,8 @@ enum Command {
     Chain(Box<commands::chain::ChainArgs>),
     /// The continuum kink model: k, k_s, c0, c_s, E_min; c, w and N_stop for an input energy
     Theory(Box<commands::theory::TheoryArgs>),
+    /// A resumable parallel grid of array runs over any chain parameter
+    Sweep(Box<commands::sweep::SweepArgs>),
     /// Regenerate a figure of the study from simulation records
     Figure(commands::figure::FigureArgs),
 }
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
         Some(Command::Chain(a)) => commands::chain::run(*a),
         Some(Command::Figure(a)) => commands::figure::run(a),
         Some(Command::Theory(a)) => commands::theory::run(*a),
+        Some(Command::Sweep(a)) => commands::sweep::run(*a),
         None => {
             use clap::CommandFactory;
             let _ = Cli::command().print_help();

@@ -220,3 +220,54 @@ fn theory_json_and_its_bad_input() {
         assert!(err.to_lowercase().contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn sweep_appends_and_resumes() {
+    let d = tmp("sweep");
+    let dir = d.to_str().unwrap();
+    let out = shellwave(&[
+        "sweep",
+        "--set",
+        "f=20,40",
+        "--set",
+        "beta=0,1kg/s",
+        "--n",
+        "6",
+        "--t-end",
+        "0.4s",
+        "--out",
+        dir,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("4 points: 4 computed, 0 reused"));
+    // a larger grid: only the new points run
+    let out = shellwave(&[
+        "sweep",
+        "--set",
+        "f=20,40,80",
+        "--set",
+        "beta=0,1kg/s",
+        "--n",
+        "6",
+        "--t-end",
+        "0.4s",
+        "--out",
+        dir,
+    ]);
+    assert!(out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("6 points: 2 computed, 4 reused"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let csv = std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 7, "one header and six rows");
+    assert!(d.join("sweep.summary.json").exists());
+    let out = shellwave(&["sweep", "--set", "colour=red", "--out", dir]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot sweep 'colour'"));
+}
