@@ -192,11 +192,9 @@ impl<'a> Recorder<'a> {
     }
 
     fn sample_grid(&mut self, t: f64, y: &[f64]) {
-        let nf = self.model.layout.n_free();
         for (k, &s) in self.model.layout.free.iter().enumerate() {
             self.series_u[s].push(y[k]);
         }
-        let _ = nf;
         if let Some(p) = self.model.layout.prescribed {
             self.series_u[p].push(self.model.prescribed_motion(p, t).0);
         }
@@ -411,9 +409,9 @@ pub fn simulate(sc: &Scenario) -> Result<ChainResult, ChainError> {
     }
     // the state at t = 0
     if rec.track_energy {
-        let r0 = rec.record_state(0.0, &y);
+        let mut r0 = rec.record_state(0.0, &y);
         rec.e0 = r0.total_j;
-        let r0 = rec.record_state(0.0, &y);
+        r0.balance_j = 0.0;
         rec.push_energy(r0);
     }
     if rec.next_grid < rec.grid_times.len() && rec.grid_times[0] <= 0.0 {
@@ -513,8 +511,9 @@ fn finish(
             },
         }
     };
+    let labels = unique_labels(model);
     let mut warnings = Vec::new();
-    for l in unique_labels(model) {
+    for l in &labels {
         if l.1 {
             warnings.push(format!(
                 "landscape {} is an analytic stand-in, not an FE result",
@@ -551,15 +550,10 @@ fn finish(
         landscape_of_shell: model
             .landscapes
             .iter()
-            .map(|l| {
-                unique_labels(model)
-                    .iter()
-                    .position(|u| u.0 == l.label)
-                    .unwrap_or(0)
-            })
+            .map(|l| labels.iter().position(|u| u.0 == l.label).unwrap_or(0))
             .collect(),
-        landscapes: unique_labels(model).into_iter().map(|l| l.0).collect(),
-        stand_in: unique_labels(model).iter().any(|l| l.1),
+        stand_in: labels.iter().any(|l| l.1),
+        landscapes: labels.into_iter().map(|l| l.0).collect(),
         half_travel_m: model.landscapes.iter().map(|l| l.half_travel()).collect(),
         arrival_times_s: arrivals,
         arrived_in_order,
