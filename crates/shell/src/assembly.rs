@@ -1,0 +1,335 @@
+//! Global residual and tangent of the volume-controlled problem.
+//!
+//! Unknowns `x = (u_free, p_e, P)`: free nodal displacements, the element
+//! pressures (3 per element, [`crate::element::q9p1`]) and the cavity
+//! pressure `P`. Lagrangian (spec section 3, follower pressure work `P dV`):
+//!
+//! `L(u, p, P) = sum_e E_e(u, p_e) - P (V(u) - V*)`,
+//!
+//! with `V` the volume enclosed by the cavity curve ([`crate::cavity`]) and
+//! `V*` the prescribed volume. Residual `G = dL/dx`, tangent `K = d^2L/dx^2`
+//! (symmetric, indefinite saddle point):
+//!
+//! `G = (dE/du - P dV/du, dE/dp, -(V - V*))`,
+//! `K = [[K_uu - P d^2V/du^2, K_up, -dV/du], [K_pu, 0, 0], [-dV/du^T, 0, 0]]`.
+
+use faer::Mat;
+
+use crate::cavity::segment_volume;
+use crate::element::q9p1::{self, DISPLACEMENT_DOFS, PRESSURE_DOFS};
+use crate::error::ShellError;
+use crate::material::Material;
+use crate::mesh::Mesh;
+
+/// Displacements, element pressures and cavity pressure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Nodal displacements `(u_r, u_z)` of every node (constrained ones included).
+    pub displacement: Vec<[f64; 2]>,
+    /// Element pressure coefficients `(p_0, p_1, p_2)`.
+    pub element_pressure: Vec<[f64; 3]>,
+    /// Cavity pressure `P` (Lagrange multiplier of the volume constraint).
+    pub cavity_pressure: f64,
+}
+
+/// Result of one global evaluation.
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// Elastic energy `sum_e E_e` (at `J = 1` the strain energy).
+    pub energy: f64,
+    /// Current enclosed cavity volume `V(u)`.
+    pub volume: f64,
+    /// `G` in the unknown ordering.
+    pub residual: Vec<f64>,
+    /// `K`, when requested.
+    pub tangent: Option<Mat<f64>>,
+}
+
+/// An axisymmetric volume-controlled problem: mesh, material, constraints, cavity.
+#[derive(Debug, Clone)]
+pub struct Problem<M> {
+    /// The mesh.
+    pub mesh: Mesh,
+    /// The material of every element.
+    pub material: M,
+    /// Name of the mesh curve bounding the cavity.
+    pub cavity_curve: String,
+    /// Equation number of each nodal dof (`2 node + component`), `None` if fixed.
+    dof_map: Vec<Option<usize>>,
+    n_free: usize,
+}
+
+impl<M: Material> Problem<M> {
+    /// Sets up the problem. `fixed` lists `(node set, component)` pairs held
+    /// at zero displacement (component 0 = r, 1 = z); the axis set must
+    /// appear with component 0 (`u_r = 0` on `R = 0`).
+    pub fn new(
+        mesh: Mesh,
+        material: M,
+        fixed: &[(&str, usize)],
+        cavity_curve: &str,
+    ) -> Result<Self, ShellError> {
+        let mut is_fixed = vec![false; 2 * mesh.nodes.len()];
+        for &(set, comp) in fixed {
+            if comp > 1 || !mesh.node_sets.contains_key(set) {
+                return Err(ShellError::InvalidInput(format!(
+                    "constraint on unknown node set {set:?} or component {comp}"
+                )));
+            }
+            for &n in mesh.node_set(set) {
+                is_fixed[2 * n + comp] = true;
+            }
+        }
+        for (n, x) in mesh.nodes.iter().enumerate() {
+            if x[0] == 0.0 && !is_fixed[2 * n] {
+                return Err(ShellError::InvalidInput(format!(
+                    "node {n} lies on the axis but u_r is not fixed there"
+                )));
+            }
+        }
+        if mesh.curve(cavity_curve).is_empty() {
+            return Err(ShellError::InvalidInput(format!(
+                "cavity curve {cavity_curve:?} is missing or empty"
+            )));
+        }
+        let mut n_free = 0;
+        let dof_map = is_fixed
+            .iter()
+            .map(|&f| {
+                (!f).then(|| {
+                    n_free += 1;
+                    n_free - 1
+                })
+            })
+            .collect();
+        Ok(Self {
+            mesh,
+            material,
+            cavity_curve: cavity_curve.to_string(),
+            dof_map,
+            n_free,
+        })
+    }
+
+    /// Number of free displacement dofs.
+    pub fn free_displacements(&self) -> usize {
+        self.n_free
+    }
+
+    /// Total number of unknowns `n_u + 3 n_e + 1`.
+    pub fn unknowns(&self) -> usize {
+        self.n_free + PRESSURE_DOFS * self.mesh.elements.len() + 1
+    }
+
+    /// The undeformed, stress-free state (`p_e = p_0` of the material, `P = 0`).
+    pub fn reference_state(&self) -> State {
+        State {
+            displacement: vec![[0.0; 2]; self.mesh.nodes.len()],
+            element_pressure: vec![
+                [self.material.reference_pressure(), 0.0, 0.0];
+                self.mesh.elements.len()
+            ],
+            cavity_pressure: 0.0,
+        }
+    }
+
+    /// Adds `dx` (unknown ordering) times `alpha` to `state`.
+    pub fn update(&self, state: &State, dx: &[f64], alpha: f64) -> State {
+        let mut s = state.clone();
+        for (d, eq) in self.dof_map.iter().enumerate() {
+            if let Some(eq) = eq {
+                s.displacement[d / 2][d % 2] += alpha * dx[*eq];
+            }
+        }
+        for (e, pe) in s.element_pressure.iter_mut().enumerate() {
+            for (q, v) in pe.iter_mut().enumerate() {
+                *v += alpha * dx[self.n_free + PRESSURE_DOFS * e + q];
+            }
+        }
+        s.cavity_pressure += alpha * dx[self.unknowns() - 1];
+        s
+    }
+
+    /// Current cavity volume `V(u)`.
+    pub fn cavity_volume(&self, state: &State) -> f64 {
+        self.mesh
+            .curve(&self.cavity_curve)
+            .iter()
+            .map(|seg| segment_volume(&self.current(state, seg)).volume)
+            .sum()
+    }
+
+    fn current<const N: usize>(&self, state: &State, nodes: &[usize; N]) -> [[f64; 2]; N] {
+        let mut x = [[0.0; 2]; N];
+        for (xa, &n) in x.iter_mut().zip(nodes) {
+            for k in 0..2 {
+                xa[k] = self.mesh.nodes[n][k] + state.displacement[n][k];
+            }
+        }
+        x
+    }
+
+    /// Normalised residual norm: force entries scaled by `p_0 L^2`, volume
+    /// entries by `L^3` (`L` the mesh length scale, `p_0` the material's
+    /// reference pressure).
+    pub fn residual_norm(&self, g: &[f64]) -> f64 {
+        let l = self.mesh.length_scale();
+        let fs = self
+            .material
+            .reference_pressure()
+            .abs()
+            .max(f64::MIN_POSITIVE)
+            * l
+            * l;
+        let vs = l * l * l;
+        g.iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let s = if i < self.n_free { fs } else { vs };
+                (v / s) * (v / s)
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Residual (and tangent) at `state` for the prescribed volume `target`.
+    pub fn evaluate(
+        &self,
+        state: &State,
+        target: f64,
+        with_tangent: bool,
+    ) -> Result<Evaluation, ShellError> {
+        let n = self.unknowns();
+        let mut g = vec![0.0; n];
+        let mut k = with_tangent.then(|| Mat::<f64>::zeros(n, n));
+        let mut energy = 0.0;
+        let big_p = state.cavity_pressure;
+        let ip = n - 1;
+        for (e, conn) in self.mesh.elements.iter().enumerate() {
+            let mut xr = [[0.0; 2]; 9];
+            let mut u = [[0.0; 2]; 9];
+            for (a, &node) in conn.iter().enumerate() {
+                xr[a] = self.mesh.nodes[node];
+                u[a] = state.displacement[node];
+            }
+            let out = q9p1::evaluate(
+                &self.material,
+                &xr,
+                &u,
+                &state.element_pressure[e],
+                e,
+                with_tangent,
+            )?;
+            energy += out.energy;
+            let eqs: [Option<usize>; DISPLACEMENT_DOFS] =
+                std::array::from_fn(|d| self.dof_map[2 * conn[d / 2] + d % 2]);
+            let peq = |q: usize| self.n_free + PRESSURE_DOFS * e + q;
+            for (d, eq) in eqs.iter().enumerate() {
+                if let Some(i) = eq {
+                    g[*i] += out.residual_u[d];
+                }
+            }
+            for q in 0..PRESSURE_DOFS {
+                g[peq(q)] += out.residual_p[q];
+            }
+            if let Some(k) = k.as_mut() {
+                for (d1, eq1) in eqs.iter().enumerate() {
+                    let Some(i) = eq1 else { continue };
+                    for (d2, eq2) in eqs.iter().enumerate() {
+                        if let Some(j) = eq2 {
+                            k[(*i, *j)] += out.k_uu[d1][d2];
+                        }
+                    }
+                    for q in 0..PRESSURE_DOFS {
+                        k[(*i, peq(q))] += out.k_up[d1][q];
+                        k[(peq(q), *i)] += out.k_up[d1][q];
+                    }
+                }
+            }
+        }
+        let mut volume = 0.0;
+        for seg in self.mesh.curve(&self.cavity_curve) {
+            let sv = segment_volume(&self.current(state, seg));
+            volume += sv.volume;
+            let eqs: [Option<usize>; 6] =
+                std::array::from_fn(|d| self.dof_map[2 * seg[d / 2] + d % 2]);
+            for (d1, eq1) in eqs.iter().enumerate() {
+                let Some(i) = eq1 else { continue };
+                g[*i] -= big_p * sv.gradient[d1];
+                if let Some(k) = k.as_mut() {
+                    k[(*i, ip)] -= sv.gradient[d1];
+                    k[(ip, *i)] -= sv.gradient[d1];
+                    for (d2, eq2) in eqs.iter().enumerate() {
+                        if let Some(j) = eq2 {
+                            k[(*i, *j)] -= big_p * sv.hessian[d1][d2];
+                        }
+                    }
+                }
+            }
+        }
+        g[ip] = -(volume - target);
+        Ok(Evaluation {
+            energy,
+            volume,
+            residual: g,
+            tangent: k,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used)]
+    use super::*;
+    use crate::material::NeoHookean;
+    use crate::mesh::sphere::spherical_shell_quarter;
+
+    #[test]
+    fn global_tangent_matches_finite_differences_of_residual() {
+        let mesh = spherical_shell_quarter(1.0, 1.5, 2, 2).unwrap();
+        let p = Problem::new(
+            mesh,
+            NeoHookean::new(1.0),
+            &[("axis", 0), ("symmetry", 1)],
+            "inner",
+        )
+        .unwrap();
+        let n = p.unknowns();
+        let dx: Vec<f64> = (0..n).map(|i| 0.03 * ((i as f64) * 0.77).sin()).collect();
+        let s = p.update(&p.reference_state(), &dx, 1.0);
+        let ev = p.evaluate(&s, 2.0, true).unwrap();
+        let k = ev.tangent.unwrap();
+        let h = 1e-6;
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let gp = p
+                .evaluate(&p.update(&s, &e, h), 2.0, false)
+                .unwrap()
+                .residual;
+            let gm = p
+                .evaluate(&p.update(&s, &e, -h), 2.0, false)
+                .unwrap()
+                .residual;
+            for i in 0..n {
+                let fd = (gp[i] - gm[i]) / (2.0 * h);
+                assert!(
+                    (fd - k[(i, j)]).abs() < 1e-6,
+                    "K({i},{j}) = {} vs fd {fd}",
+                    k[(i, j)]
+                );
+            }
+        }
+        // residual vs Lagrangian L = E - P (V - V*)
+        let lag = |s: &State| {
+            let ev = p.evaluate(s, 2.0, false).unwrap();
+            ev.energy - s.cavity_pressure * (ev.volume - 2.0)
+        };
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let fd = (lag(&p.update(&s, &e, h)) - lag(&p.update(&s, &e, -h))) / (2.0 * h);
+            assert!((fd - ev.residual[j]).abs() < 1e-7, "G({j})");
+        }
+    }
+}

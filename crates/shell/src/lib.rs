@@ -1,0 +1,28 @@
+//! Axisymmetric finite-strain finite elements for incompressible neo-Hookean
+//! shells (spec sections 2, 3, 7).
+//!
+//! Layout: [`material`] (constitutive laws, mixed u/p form), [`element`]
+//! (axisymmetric Q9/P1 element), [`mesh`], [`cavity`] (enclosed volume),
+//! [`assembly`] (global residual and tangent), [`solver`] (Newton, linear
+//! solves via faer), [`continuation`] (volume control), [`mod@reference`]
+//! (closed-form solutions for verification).
+
+// Index loops mirror the index notation of the tensor formulas.
+#![allow(clippy::needless_range_loop)]
+
+pub mod assembly;
+pub mod cavity;
+pub mod continuation;
+pub mod element;
+pub mod error;
+pub mod material;
+pub mod mesh;
+pub mod reference;
+pub mod solver;
+pub mod tensor;
+
+pub use assembly::{Problem, State};
+pub use continuation::{solve_volume_controlled, PathPoint, VolumeControlParams};
+pub use error::ShellError;
+pub use material::{Material, NeoHookean};
+pub use mesh::Mesh;

@@ -1,0 +1,6 @@
+//! Nonlinear and linear solvers.
+
+pub mod linear;
+pub mod newton;
+
+pub use newton::{newton, NewtonInfo, NewtonParams};

@@ -1,0 +1,112 @@
+//! Newton's method with a backtracking line search on the merit
+//! `phi = |G|^2 / 2` (the Newton direction `K dx = -G` is a descent
+//! direction of `phi` for any nonsingular `K`, saddle points included).
+//! Accept `alpha` when `|G(x + alpha dx)| <= (1 - c alpha) |G(x)|` (Armijo,
+//! `c = 1e-4`); a step that inverts an element counts as a failure and is halved.
+
+use serde::{Deserialize, Serialize};
+
+use super::linear::solve_dense;
+use crate::assembly::{Evaluation, Problem, State};
+use crate::error::ShellError;
+use crate::material::Material;
+
+/// Armijo constant of the line search.
+const ARMIJO: f64 = 1e-4;
+
+/// Newton settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NewtonParams {
+    /// Maximal iterations (default 30).
+    pub max_iterations: usize,
+    /// Tolerance on the normalised residual norm [`Problem::residual_norm`] (default 1e-10).
+    pub tolerance: f64,
+    /// Maximal number of step halvings in the line search (default 12).
+    pub max_halvings: usize,
+}
+
+impl Default for NewtonParams {
+    fn default() -> Self {
+        Self {
+            max_iterations: 30,
+            tolerance: 1e-10,
+            max_halvings: 12,
+        }
+    }
+}
+
+/// What Newton did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NewtonInfo {
+    /// Iterations (linear solves) taken.
+    pub iterations: usize,
+    /// Normalised residual norm before each iteration and at the end.
+    pub residual_norms: Vec<f64>,
+    /// Line-search step length of each iteration.
+    pub step_lengths: Vec<f64>,
+}
+
+/// Solves `G(x) = 0` for the prescribed cavity volume `target` from `start`.
+/// On failure the error's `reason` says why; `step` is filled with 0 and
+/// set by the caller.
+pub fn newton<M: Material>(
+    problem: &Problem<M>,
+    start: &State,
+    target: f64,
+    params: &NewtonParams,
+) -> Result<(State, Evaluation, NewtonInfo), ShellError> {
+    let fail = |reason: String| ShellError::NoConvergence {
+        step: 0,
+        target,
+        reason,
+    };
+    let mut state = start.clone();
+    let mut ev = problem.evaluate(&state, target, true)?;
+    let mut norm = problem.residual_norm(&ev.residual);
+    let mut info = NewtonInfo {
+        iterations: 0,
+        residual_norms: vec![norm],
+        step_lengths: vec![],
+    };
+    while norm > params.tolerance {
+        if info.iterations >= params.max_iterations {
+            return Err(fail(format!(
+                "{} iterations, residual {norm:e} > {:e}",
+                info.iterations, params.tolerance
+            )));
+        }
+        let k = ev
+            .tangent
+            .as_ref()
+            .ok_or_else(|| fail("tangent missing".into()))?;
+        let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
+        let dx = solve_dense(k, &rhs)
+            .map_err(|e| fail(format!("iteration {}: {e}", info.iterations)))?;
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..=params.max_halvings {
+            let trial = problem.update(&state, &dx, alpha);
+            if let Ok(tev) = problem.evaluate(&trial, target, true) {
+                let tn = problem.residual_norm(&tev.residual);
+                if tn.is_finite() && tn <= (1.0 - ARMIJO * alpha) * norm {
+                    accepted = Some((trial, tev, tn));
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        let Some((s, e, n)) = accepted else {
+            return Err(fail(format!(
+                "line search failed at iteration {} (residual {norm:e})",
+                info.iterations
+            )));
+        };
+        state = s;
+        ev = e;
+        norm = n;
+        info.iterations += 1;
+        info.residual_norms.push(norm);
+        info.step_lengths.push(alpha);
+    }
+    Ok((state, ev, info))
+}
