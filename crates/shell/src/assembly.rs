@@ -32,6 +32,48 @@ pub struct State {
     pub cavity_pressure: f64,
 }
 
+/// Global tangent as coordinate triplets `(row, column, value)`, duplicates
+/// summed. The assembly emits the same index sequence at every evaluation of
+/// a problem (values may be zero), so a sparse pattern and its symbolic
+/// factorisation can be reused ([`crate::solver::linear`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tangent {
+    /// Number of rows and columns.
+    pub size: usize,
+    /// Row indices.
+    pub rows: Vec<usize>,
+    /// Column indices.
+    pub cols: Vec<usize>,
+    /// Values.
+    pub values: Vec<f64>,
+}
+
+impl Tangent {
+    fn with_capacity(size: usize, capacity: usize) -> Self {
+        Self {
+            size,
+            rows: Vec::with_capacity(capacity),
+            cols: Vec::with_capacity(capacity),
+            values: Vec::with_capacity(capacity),
+        }
+    }
+
+    fn push(&mut self, i: usize, j: usize, v: f64) {
+        self.rows.push(i);
+        self.cols.push(j);
+        self.values.push(v);
+    }
+
+    /// Dense copy (duplicates summed).
+    pub fn to_dense(&self) -> Mat<f64> {
+        let mut k = Mat::<f64>::zeros(self.size, self.size);
+        for ((&i, &j), &v) in self.rows.iter().zip(&self.cols).zip(&self.values) {
+            k[(i, j)] += v;
+        }
+        k
+    }
+}
+
 /// Result of one global evaluation.
 #[derive(Debug, Clone)]
 pub struct Evaluation {
@@ -42,7 +84,7 @@ pub struct Evaluation {
     /// `G` in the unknown ordering.
     pub residual: Vec<f64>,
     /// `K`, when requested.
-    pub tangent: Option<Mat<f64>>,
+    pub tangent: Option<Tangent>,
 }
 
 /// An axisymmetric volume-controlled problem: mesh, material, constraints, cavity.
@@ -201,7 +243,10 @@ impl<M: Material> Problem<M> {
     ) -> Result<Evaluation, ShellError> {
         let n = self.unknowns();
         let mut g = vec![0.0; n];
-        let mut k = with_tangent.then(|| Mat::<f64>::zeros(n, n));
+        let per_element = DISPLACEMENT_DOFS * (DISPLACEMENT_DOFS + 2 * PRESSURE_DOFS);
+        let capacity =
+            per_element * self.mesh.elements.len() + 38 * self.mesh.curve(&self.cavity_curve).len();
+        let mut k = with_tangent.then(|| Tangent::with_capacity(n, capacity));
         let mut energy = 0.0;
         let big_p = state.cavity_pressure;
         let ip = n - 1;
@@ -237,12 +282,12 @@ impl<M: Material> Problem<M> {
                     let Some(i) = eq1 else { continue };
                     for (d2, eq2) in eqs.iter().enumerate() {
                         if let Some(j) = eq2 {
-                            k[(*i, *j)] += out.k_uu[d1][d2];
+                            k.push(*i, *j, out.k_uu[d1][d2]);
                         }
                     }
                     for q in 0..PRESSURE_DOFS {
-                        k[(*i, peq(q))] += out.k_up[d1][q];
-                        k[(peq(q), *i)] += out.k_up[d1][q];
+                        k.push(*i, peq(q), out.k_up[d1][q]);
+                        k.push(peq(q), *i, out.k_up[d1][q]);
                     }
                 }
             }
@@ -257,11 +302,11 @@ impl<M: Material> Problem<M> {
                 let Some(i) = eq1 else { continue };
                 g[*i] -= big_p * sv.gradient[d1];
                 if let Some(k) = k.as_mut() {
-                    k[(*i, ip)] -= sv.gradient[d1];
-                    k[(ip, *i)] -= sv.gradient[d1];
+                    k.push(*i, ip, -sv.gradient[d1]);
+                    k.push(ip, *i, -sv.gradient[d1]);
                     for (d2, eq2) in eqs.iter().enumerate() {
                         if let Some(j) = eq2 {
-                            k[(*i, *j)] -= big_p * sv.hessian[d1][d2];
+                            k.push(*i, *j, -big_p * sv.hessian[d1][d2]);
                         }
                     }
                 }
@@ -298,7 +343,7 @@ mod tests {
         let dx: Vec<f64> = (0..n).map(|i| 0.03 * ((i as f64) * 0.77).sin()).collect();
         let s = p.update(&p.reference_state(), &dx, 1.0);
         let ev = p.evaluate(&s, 2.0, true).unwrap();
-        let k = ev.tangent.unwrap();
+        let k = ev.tangent.unwrap().to_dense();
         let h = 1e-6;
         for j in 0..n {
             let mut e = vec![0.0; n];

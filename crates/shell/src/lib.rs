@@ -5,24 +5,31 @@
 //! (axisymmetric Q9/P1 element), [`mesh`], [`cavity`] (enclosed volume),
 //! [`assembly`] (global residual and tangent), [`solver`] (Newton, linear
 //! solves via faer), [`continuation`] (volume control), [`mod@reference`]
-//! (closed-form solutions for verification).
+//! (closed-form solutions for verification), [`profile`] (shell meridians),
+//! [`constraints`] (rim supports), [`shells`] (shell set-ups).
 
 // Index loops mirror the index notation of the tensor formulas.
 #![allow(clippy::needless_range_loop)]
 
 pub mod assembly;
 pub mod cavity;
+pub mod constraints;
 pub mod continuation;
 pub mod element;
 pub mod error;
 pub mod material;
 pub mod mesh;
+pub mod profile;
 pub mod reference;
+pub mod shells;
 pub mod solver;
 pub mod tensor;
 
 pub use assembly::{Problem, State};
+pub use constraints::RimSupport;
 pub use continuation::{solve_volume_controlled, PathPoint, VolumeControlParams};
 pub use error::ShellError;
 pub use material::{Material, NeoHookean};
 pub use mesh::Mesh;
+pub use profile::ShellProfile;
+pub use shells::{SingleShell, SingleShellParams, SingleShellPath};

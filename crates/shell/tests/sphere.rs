@@ -9,6 +9,7 @@
 
 use shell::mesh::sphere::spherical_shell_quarter;
 use shell::reference::ThickSphere;
+use shell::solver::LinearSolver;
 use shell::{solve_volume_controlled, NeoHookean, PathPoint, Problem, VolumeControlParams};
 
 struct Run {
@@ -19,6 +20,16 @@ struct Run {
 
 /// Traces inflation for `B/A = ratio` at the inner radii `radii` (units of A).
 fn run(ratio: f64, n_radial: usize, n_angular: usize, radii: &[f64]) -> Run {
+    run_with(ratio, n_radial, n_angular, radii, LinearSolver::default())
+}
+
+fn run_with(
+    ratio: f64,
+    n_radial: usize,
+    n_angular: usize,
+    radii: &[f64],
+    solver: LinearSolver,
+) -> Run {
     let mu = 1.0;
     let sphere = ThickSphere {
         inner: 1.0,
@@ -37,8 +48,9 @@ fn run(ratio: f64, n_radial: usize, n_angular: usize, radii: &[f64]) -> Run {
         .iter()
         .map(|&a| 0.5 * sphere.volume_change(a))
         .collect();
-    let (path, _) =
-        solve_volume_controlled(&problem, &dvs, &VolumeControlParams::default()).unwrap();
+    let mut params = VolumeControlParams::default();
+    params.newton.linear_solver = solver;
+    let (path, _) = solve_volume_controlled(&problem, &dvs, &params).unwrap();
     let points = path
         .iter()
         .map(|pt| {
@@ -188,4 +200,26 @@ fn newton_converges_quadratically() {
         asymptotic.iter().all(|&c| c < 10.0),
         "not quadratic: {asymptotic:?}"
     );
+}
+
+#[test]
+fn sparse_and_dense_lu_give_the_same_path() {
+    let radii = radii_through_peak(2.0);
+    let t0 = std::time::Instant::now();
+    let dense = run_with(2.0, 4, 4, &radii, LinearSolver::DenseLu);
+    let t1 = std::time::Instant::now();
+    let sparse = run_with(2.0, 4, 4, &radii, LinearSolver::SparseLu);
+    let t2 = std::time::Instant::now();
+    println!(
+        "B/A = 2, 4x4, {} points: dense {:?}, sparse {:?}",
+        radii.len(),
+        t1 - t0,
+        t2 - t1
+    );
+    for (d, s) in dense.path.iter().zip(&sparse.path) {
+        assert!((d.pressure - s.pressure).abs() <= 1e-10 * d.pressure.abs());
+        assert!((d.energy - s.energy).abs() <= 1e-10 * d.energy.abs());
+        assert!((d.volume - s.volume).abs() <= 1e-12 * d.volume.abs());
+        assert_eq!(d.newton.iterations, s.newton.iterations);
+    }
 }

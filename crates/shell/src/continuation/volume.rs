@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::assembly::{Problem, State};
 use crate::error::ShellError;
 use crate::material::Material;
-use crate::solver::{newton, NewtonInfo, NewtonParams};
+use crate::solver::{newton_with, LinearSystemSolver, NewtonInfo, NewtonParams};
 
 /// Volume-control settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -78,11 +78,23 @@ pub fn solve_volume_controlled<M: Material>(
     volume_changes: &[f64],
     params: &VolumeControlParams,
 ) -> Result<(Vec<PathPoint>, State), ShellError> {
+    solve_volume_controlled_observed(problem, volume_changes, params, |_| {})
+}
+
+/// [`solve_volume_controlled`], calling `observe` with the converged state
+/// of every prescribed volume change (in order, once per returned point).
+pub fn solve_volume_controlled_observed<M: Material>(
+    problem: &Problem<M>,
+    volume_changes: &[f64],
+    params: &VolumeControlParams,
+    mut observe: impl FnMut(&State),
+) -> Result<(Vec<PathPoint>, State), ShellError> {
     let mut state = problem.reference_state();
     let v0 = problem.cavity_volume(&state);
     let mut previous: Option<(State, f64)> = None;
     let mut current_dv = 0.0;
     let mut path = Vec::with_capacity(volume_changes.len());
+    let mut linear = LinearSystemSolver::new(params.newton.linear_solver);
     for (step, &dv_target) in volume_changes.iter().enumerate() {
         let mut pending = vec![dv_target];
         let mut bisections = 0;
@@ -95,8 +107,8 @@ pub fn solve_volume_controlled<M: Material>(
                 _ => state.clone(),
             };
             let target = v0 + dv;
-            let attempt = newton(problem, &guess, target, &params.newton)
-                .or_else(|_| newton(problem, &state, target, &params.newton));
+            let attempt = newton_with(problem, &guess, target, &params.newton, &mut linear)
+                .or_else(|_| newton_with(problem, &state, target, &params.newton, &mut linear));
             match attempt {
                 Ok((s, ev, info)) => {
                     previous = Some((std::mem::replace(&mut state, s), current_dv));
@@ -122,6 +134,7 @@ pub fn solve_volume_controlled<M: Material>(
             }
         }
         if let Some((ev, info)) = last_info {
+            observe(&state);
             path.push(PathPoint {
                 volume_change: ev.volume - v0,
                 volume: ev.volume,

@@ -3,4 +3,5 @@
 pub mod linear;
 pub mod newton;
 
-pub use newton::{newton, NewtonInfo, NewtonParams};
+pub use linear::{LinearSolver, LinearSystemSolver};
+pub use newton::{newton, newton_with, NewtonInfo, NewtonParams};

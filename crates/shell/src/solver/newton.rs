@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::linear::solve_dense;
+use super::linear::{LinearSolver, LinearSystemSolver};
 use crate::assembly::{Evaluation, Problem, State};
 use crate::error::ShellError;
 use crate::material::Material;
@@ -23,6 +23,9 @@ pub struct NewtonParams {
     pub tolerance: f64,
     /// Maximal number of step halvings in the line search (default 12).
     pub max_halvings: usize,
+    /// Factorisation of the Newton systems (default sparse LU).
+    #[serde(default)]
+    pub linear_solver: LinearSolver,
 }
 
 impl Default for NewtonParams {
@@ -31,6 +34,7 @@ impl Default for NewtonParams {
             max_iterations: 30,
             tolerance: 1e-10,
             max_halvings: 12,
+            linear_solver: LinearSolver::default(),
         }
     }
 }
@@ -54,6 +58,19 @@ pub fn newton<M: Material>(
     start: &State,
     target: f64,
     params: &NewtonParams,
+) -> Result<(State, Evaluation, NewtonInfo), ShellError> {
+    let mut linear = LinearSystemSolver::new(params.linear_solver);
+    newton_with(problem, start, target, params, &mut linear)
+}
+
+/// [`newton()`] with a caller-owned linear solver (its symbolic
+/// factorisation is reused across calls; `params.linear_solver` is ignored).
+pub fn newton_with<M: Material>(
+    problem: &Problem<M>,
+    start: &State,
+    target: f64,
+    params: &NewtonParams,
+    linear: &mut LinearSystemSolver,
 ) -> Result<(State, Evaluation, NewtonInfo), ShellError> {
     let fail = |reason: String| ShellError::NoConvergence {
         step: 0,
@@ -80,7 +97,8 @@ pub fn newton<M: Material>(
             .as_ref()
             .ok_or_else(|| fail("tangent missing".into()))?;
         let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
-        let dx = solve_dense(k, &rhs)
+        let dx = linear
+            .solve(k, &rhs)
             .map_err(|e| fail(format!("iteration {}: {e}", info.iterations)))?;
         let mut alpha = 1.0;
         let mut accepted = None;

@@ -1,0 +1,74 @@
+//! Boundary conditions of the single shell (spec section 3). Every result
+//! that depends on them carries the [`RimSupport`] it used.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::mesh::shell::names;
+
+/// How the rim is held. The axis always carries `u_r = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RimSupport {
+    /// Default, as in the experiments: both rim faces (`z = 0` and `z = T`,
+    /// `r >= R`) held between rigid plates, `u = 0` there; the dome is
+    /// effectively clamped at `r = R`. Cavity: under the dome.
+    #[default]
+    ClampedRim,
+    /// Only the outer edge `r = R + S` clamped (`u = 0`); the rim is free to
+    /// bend. Cavity: under the whole shell, closed by the base plane.
+    OuterEdgeClamped,
+}
+
+impl fmt::Display for RimSupport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::ClampedRim => "clamped rim (u = 0 on both rim faces, r >= R)",
+            Self::OuterEdgeClamped => "outer edge clamped (u = 0 on r = R + S only)",
+        })
+    }
+}
+
+impl RimSupport {
+    /// `(node set, component)` pairs held at zero displacement, for
+    /// [`crate::Problem::new`] on a [`crate::mesh::shell::single_shell`] mesh.
+    pub fn fixed(&self) -> Vec<(&'static str, usize)> {
+        let mut f = vec![(names::AXIS, 0)];
+        match self {
+            Self::ClampedRim => {
+                for set in [names::RIM_TOP, names::RIM_BOTTOM] {
+                    f.push((set, 0));
+                    f.push((set, 1));
+                }
+            }
+            Self::OuterEdgeClamped => {
+                f.push((names::RIM_EDGE, 0));
+                f.push((names::RIM_EDGE, 1));
+            }
+        }
+        f
+    }
+
+    /// Name of the cavity curve.
+    pub fn cavity_curve(&self) -> &'static str {
+        match self {
+            Self::ClampedRim => names::CAVITY,
+            Self::OuterEdgeClamped => names::CAVITY_WITH_RIM,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_names_the_condition() {
+        assert!(RimSupport::default().to_string().starts_with("clamped rim"));
+        assert!(RimSupport::OuterEdgeClamped
+            .to_string()
+            .contains("outer edge"));
+        assert_eq!(RimSupport::ClampedRim.fixed().len(), 5);
+    }
+}

@@ -1,0 +1,137 @@
+//! The single shell (spec 1.1) under volume control (spec 3): mesh from
+//! [`crate::mesh::shell::single_shell`], incompressible neo-Hookean
+//! material, rim support from [`RimSupport`].
+//!
+//! Pole displacement `u_pole` = mean vertical displacement of the
+//! [`names::POLE_CAP`] nodes (inner nodes with `r <= T`), the robust choice
+//! of spec 3.
+
+use serde::{Deserialize, Serialize};
+
+use crate::assembly::{Problem, State};
+use crate::constraints::RimSupport;
+use crate::continuation::volume::{solve_volume_controlled_observed, VolumeControlParams};
+use crate::error::ShellError;
+use crate::material::NeoHookean;
+use crate::mesh::shell::{names, single_shell, ShellMeshParams};
+use crate::profile::ShellProfile;
+
+/// Geometry, material, mesh and support of one single shell (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SingleShellParams {
+    /// Meridian profile (m).
+    pub profile: ShellProfile,
+    /// Shear modulus `mu` (Pa; default 83 kPa, Elite Double 8).
+    pub shear_modulus: f64,
+    /// Mesh.
+    pub mesh: ShellMeshParams,
+    /// Rim support (default clamped rim).
+    pub support: RimSupport,
+}
+
+impl Default for SingleShellParams {
+    fn default() -> Self {
+        Self {
+            profile: ShellProfile::fabricated(),
+            shear_modulus: 83e3,
+            mesh: ShellMeshParams::default(),
+            support: RimSupport::default(),
+        }
+    }
+}
+
+/// A set-up single shell.
+#[derive(Debug, Clone)]
+pub struct SingleShell {
+    /// What it was built from.
+    pub params: SingleShellParams,
+    /// The volume-controlled problem.
+    pub problem: Problem<NeoHookean>,
+}
+
+/// One converged point of a single-shell path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SingleShellPoint {
+    /// Cavity volume change `dV` (m^3).
+    pub volume_change: f64,
+    /// Cavity pressure `p` (Pa).
+    pub pressure: f64,
+    /// Mean vertical displacement of the pole cap (m).
+    pub pole_displacement: f64,
+    /// Strain energy `U` (J).
+    pub energy: f64,
+    /// Newton iterations of this point.
+    pub newton_iterations: usize,
+}
+
+/// A traced path with the boundary condition it used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SingleShellPath {
+    /// Rim support used.
+    pub support: RimSupport,
+    /// Unknowns of the problem.
+    pub unknowns: usize,
+    /// The points, starting with the undeformed state.
+    pub points: Vec<SingleShellPoint>,
+}
+
+impl SingleShell {
+    /// Builds mesh and problem.
+    pub fn new(params: SingleShellParams) -> Result<Self, ShellError> {
+        if !(params.shear_modulus.is_finite() && params.shear_modulus > 0.0) {
+            return Err(ShellError::InvalidInput(format!(
+                "shear modulus mu = {} must be positive",
+                params.shear_modulus
+            )));
+        }
+        let mesh = single_shell(&params.profile, &params.mesh)?;
+        let problem = Problem::new(
+            mesh,
+            NeoHookean::new(params.shear_modulus),
+            &params.support.fixed(),
+            params.support.cavity_curve(),
+        )?;
+        Ok(Self { params, problem })
+    }
+
+    /// Mean vertical displacement of the pole cap.
+    pub fn pole_displacement(&self, state: &State) -> f64 {
+        let cap = self.problem.mesh.node_set(names::POLE_CAP);
+        cap.iter().map(|&n| state.displacement[n][1]).sum::<f64>() / cap.len().max(1) as f64
+    }
+
+    /// Volume-controlled path through `volume_changes` (m^3) from the
+    /// undeformed state; the undeformed state is the first point.
+    pub fn trace_volume(
+        &self,
+        volume_changes: &[f64],
+        params: &VolumeControlParams,
+    ) -> Result<SingleShellPath, ShellError> {
+        let mut points = vec![SingleShellPoint {
+            volume_change: 0.0,
+            pressure: 0.0,
+            pole_displacement: 0.0,
+            energy: 0.0,
+            newton_iterations: 0,
+        }];
+        let mut poles = Vec::with_capacity(volume_changes.len());
+        let (path, _) =
+            solve_volume_controlled_observed(&self.problem, volume_changes, params, |s| {
+                poles.push(self.pole_displacement(s))
+            })?;
+        for (pt, &pole) in path.iter().zip(&poles) {
+            points.push(SingleShellPoint {
+                volume_change: pt.volume_change,
+                pressure: pt.pressure,
+                pole_displacement: pole,
+                energy: pt.energy,
+                newton_iterations: pt.newton.iterations,
+            });
+        }
+        Ok(SingleShellPath {
+            support: self.params.support,
+            unknowns: self.problem.unknowns(),
+            points,
+        })
+    }
+}
