@@ -21,6 +21,24 @@ use crate::error::ShellError;
 use crate::material::Material;
 use crate::mesh::Mesh;
 
+/// What the last unknown (the multiplier) of a [`Problem`] controls.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Control {
+    /// Prescribed cavity volume `V(u) = V*`; the multiplier is the cavity
+    /// pressure `P` (default).
+    Volume,
+    /// Prescribed mean displacement component `C(u) = mean_{a in nodes} u_(a, component) = w`
+    /// with no cavity load (`P = 0`). Lagrangian `L = E - F (C(u) - w)`: the
+    /// multiplier `F` is the total force (full revolution, along `component`)
+    /// applied to the node set, shared equally by its nodes.
+    MeanDisplacement {
+        /// Node indices.
+        nodes: Vec<usize>,
+        /// Displacement component (0 = r, 1 = z).
+        component: usize,
+    },
+}
+
 /// Displacements, element pressures and cavity pressure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {
@@ -28,7 +46,10 @@ pub struct State {
     pub displacement: Vec<[f64; 2]>,
     /// Element pressure coefficients `(p_0, p_1, p_2)`.
     pub element_pressure: Vec<[f64; 3]>,
-    /// Cavity pressure `P` (Lagrange multiplier of the volume constraint).
+    /// Multiplier of the control constraint ([`Control`]): the cavity
+    /// pressure `P` under volume control, the force `F` on the controlled
+    /// node set under [`Control::MeanDisplacement`] (the cavity pressure is
+    /// then zero).
     pub cavity_pressure: f64,
 }
 
@@ -99,6 +120,7 @@ pub struct Problem<M> {
     /// Equation number of each nodal dof (`2 node + component`), `None` if fixed.
     dof_map: Vec<Option<usize>>,
     n_free: usize,
+    control: Control,
 }
 
 impl<M: Material> Problem<M> {
@@ -150,7 +172,65 @@ impl<M: Material> Problem<M> {
             cavity_curve: cavity_curve.to_string(),
             dof_map,
             n_free,
+            control: Control::Volume,
         })
+    }
+
+    /// The same problem under [`Control::MeanDisplacement`] of `component`
+    /// over the node set `set` (no cavity load). Fails if the set is
+    /// unknown or has no free dof of that component.
+    pub fn with_mean_displacement_control(
+        mut self,
+        set: &str,
+        component: usize,
+    ) -> Result<Self, ShellError> {
+        if component > 1 || !self.mesh.node_sets.contains_key(set) {
+            return Err(ShellError::InvalidInput(format!(
+                "displacement control on unknown node set {set:?} or component {component}"
+            )));
+        }
+        let nodes = self.mesh.node_set(set).to_vec();
+        if !nodes
+            .iter()
+            .any(|&n| self.dof_map[2 * n + component].is_some())
+        {
+            return Err(ShellError::InvalidInput(format!(
+                "node set {set:?} has no free dof of component {component} to control"
+            )));
+        }
+        self.control = Control::MeanDisplacement { nodes, component };
+        Ok(self)
+    }
+
+    /// The same problem under volume control.
+    pub fn with_volume_control(mut self) -> Self {
+        self.control = Control::Volume;
+        self
+    }
+
+    /// The control of the last unknown.
+    pub fn control(&self) -> &Control {
+        &self.control
+    }
+
+    /// Controlled quantity `C(u)` of [`Control::MeanDisplacement`]; under
+    /// volume control the cavity volume.
+    pub fn controlled_value(&self, state: &State) -> f64 {
+        match &self.control {
+            Control::Volume => self.cavity_volume(state),
+            Control::MeanDisplacement { nodes, component } => {
+                nodes
+                    .iter()
+                    .map(|&n| state.displacement[n][*component])
+                    .sum::<f64>()
+                    / nodes.len().max(1) as f64
+            }
+        }
+    }
+
+    /// Equation number of the nodal dof `2 node + component`, `None` if fixed.
+    pub fn equation(&self, node: usize, component: usize) -> Option<usize> {
+        self.dof_map.get(2 * node + component).copied().flatten()
     }
 
     /// Number of free displacement dofs.
@@ -223,7 +303,10 @@ impl<M: Material> Problem<M> {
             .max(f64::MIN_POSITIVE)
             * l
             * l;
-        let vs = l * l * l;
+        let vs = match self.control {
+            Control::Volume => l * l * l,
+            Control::MeanDisplacement { .. } => l,
+        };
         g.iter()
             .enumerate()
             .map(|(i, v)| {
@@ -234,7 +317,8 @@ impl<M: Material> Problem<M> {
             .sqrt()
     }
 
-    /// Residual (and tangent) at `state` for the prescribed volume `target`.
+    /// Residual (and tangent) at `state` for the prescribed volume `target`
+    /// (under [`Control::MeanDisplacement`]: the prescribed mean displacement).
     pub fn evaluate(
         &self,
         state: &State,
@@ -293,9 +377,13 @@ impl<M: Material> Problem<M> {
             }
         }
         let mut volume = 0.0;
+        let volume_control = self.control == Control::Volume;
         for seg in self.mesh.curve(&self.cavity_curve) {
             let sv = segment_volume(&self.current(state, seg));
             volume += sv.volume;
+            if !volume_control {
+                continue;
+            }
             let eqs: [Option<usize>; 6] =
                 std::array::from_fn(|d| self.dof_map[2 * seg[d / 2] + d % 2]);
             for (d1, eq1) in eqs.iter().enumerate() {
@@ -312,7 +400,24 @@ impl<M: Material> Problem<M> {
                 }
             }
         }
-        g[ip] = -(volume - target);
+        match &self.control {
+            Control::Volume => g[ip] = -(volume - target),
+            Control::MeanDisplacement { nodes, component } => {
+                let w = 1.0 / nodes.len() as f64;
+                let mut c = 0.0;
+                for &node in nodes {
+                    c += w * state.displacement[node][*component];
+                    if let Some(i) = self.dof_map[2 * node + component] {
+                        g[i] -= big_p * w;
+                        if let Some(k) = k.as_mut() {
+                            k.push(i, ip, -w);
+                            k.push(ip, i, -w);
+                        }
+                    }
+                }
+                g[ip] = -(c - target);
+            }
+        }
         Ok(Evaluation {
             energy,
             volume,
@@ -329,31 +434,24 @@ mod tests {
     use crate::material::NeoHookean;
     use crate::mesh::sphere::spherical_shell_quarter;
 
-    #[test]
-    fn global_tangent_matches_finite_differences_of_residual() {
-        let mesh = spherical_shell_quarter(1.0, 1.5, 2, 2).unwrap();
-        let p = Problem::new(
-            mesh,
-            NeoHookean::new(1.0),
-            &[("axis", 0), ("symmetry", 1)],
-            "inner",
-        )
-        .unwrap();
+    /// Checks `K` against central differences of `G`, and `G` against
+    /// central differences of `L = E - multiplier (constraint(s) - target)`.
+    fn check_derivatives(p: &Problem<NeoHookean>, target: f64, constraint: impl Fn(&State) -> f64) {
         let n = p.unknowns();
         let dx: Vec<f64> = (0..n).map(|i| 0.03 * ((i as f64) * 0.77).sin()).collect();
         let s = p.update(&p.reference_state(), &dx, 1.0);
-        let ev = p.evaluate(&s, 2.0, true).unwrap();
+        let ev = p.evaluate(&s, target, true).unwrap();
         let k = ev.tangent.unwrap().to_dense();
         let h = 1e-6;
         for j in 0..n {
             let mut e = vec![0.0; n];
             e[j] = 1.0;
             let gp = p
-                .evaluate(&p.update(&s, &e, h), 2.0, false)
+                .evaluate(&p.update(&s, &e, h), target, false)
                 .unwrap()
                 .residual;
             let gm = p
-                .evaluate(&p.update(&s, &e, -h), 2.0, false)
+                .evaluate(&p.update(&s, &e, -h), target, false)
                 .unwrap()
                 .residual;
             for i in 0..n {
@@ -365,10 +463,9 @@ mod tests {
                 );
             }
         }
-        // residual vs Lagrangian L = E - P (V - V*)
         let lag = |s: &State| {
-            let ev = p.evaluate(s, 2.0, false).unwrap();
-            ev.energy - s.cavity_pressure * (ev.volume - 2.0)
+            let ev = p.evaluate(s, target, false).unwrap();
+            ev.energy - s.cavity_pressure * (constraint(s) - target)
         };
         for j in 0..n {
             let mut e = vec![0.0; n];
@@ -376,5 +473,37 @@ mod tests {
             let fd = (lag(&p.update(&s, &e, h)) - lag(&p.update(&s, &e, -h))) / (2.0 * h);
             assert!((fd - ev.residual[j]).abs() < 1e-7, "G({j})");
         }
+    }
+
+    fn quarter_sphere() -> Problem<NeoHookean> {
+        let mesh = spherical_shell_quarter(1.0, 1.5, 2, 2).unwrap();
+        Problem::new(
+            mesh,
+            NeoHookean::new(1.0),
+            &[("axis", 0), ("symmetry", 1)],
+            "inner",
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn global_tangent_matches_finite_differences_of_residual() {
+        let p = quarter_sphere();
+        check_derivatives(&p, 2.0, |s| p.cavity_volume(s));
+    }
+
+    #[test]
+    fn mean_displacement_control_matches_finite_differences() {
+        let p = quarter_sphere()
+            .with_mean_displacement_control("axis", 1)
+            .unwrap();
+        assert!(matches!(p.control(), Control::MeanDisplacement { .. }));
+        check_derivatives(&p, 0.05, |s| p.controlled_value(s));
+        // the reference state satisfies C = 0 with F = 0: zero residual at w = 0
+        let ev = p.evaluate(&p.reference_state(), 0.0, false).unwrap();
+        assert!(p.residual_norm(&ev.residual) < 1e-14);
+        assert!(quarter_sphere()
+            .with_mean_displacement_control("nowhere", 1)
+            .is_err());
     }
 }

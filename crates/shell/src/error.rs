@@ -28,11 +28,11 @@ pub enum ShellError {
         reason: String,
     },
     /// Newton's method did not converge.
-    #[error("Newton did not converge at load step {step} (target volume {target:e}): {reason}")]
+    #[error("Newton did not converge at load step {step} (prescribed value {target:e}): {reason}")]
     NoConvergence {
         /// Load step index (0-based).
         step: usize,
-        /// Prescribed quantity of that step.
+        /// Prescribed quantity of that step (volume, or mean displacement).
         target: f64,
         /// Why (iterations exhausted, line search failed, ...).
         reason: String,

@@ -6,7 +6,8 @@
 //! [`assembly`] (global residual and tangent), [`solver`] (Newton, linear
 //! solves via faer), [`continuation`] (volume control), [`mod@reference`]
 //! (closed-form solutions for verification), [`profile`] (shell meridians),
-//! [`constraints`] (rim supports), [`shells`] (shell set-ups).
+//! [`constraints`] (rim supports), [`shells`] (shell set-ups), [`stability`]
+//! (inertia of the tangent).
 
 // Index loops mirror the index notation of the tensor formulas.
 #![allow(clippy::needless_range_loop)]
@@ -23,13 +24,18 @@ pub mod profile;
 pub mod reference;
 pub mod shells;
 pub mod solver;
+pub mod stability;
 pub mod tensor;
 
 pub use assembly::{Problem, State};
 pub use constraints::RimSupport;
-pub use continuation::{solve_volume_controlled, PathPoint, VolumeControlParams};
+pub use continuation::{
+    solve_volume_controlled, DisplacementControlParams, PathPoint, VolumeControlParams,
+};
 pub use error::ShellError;
 pub use material::{Material, NeoHookean};
 pub use mesh::Mesh;
 pub use profile::ShellProfile;
-pub use shells::{SingleShell, SingleShellParams, SingleShellPath};
+pub use shells::{
+    PoleControlPoint, SingleShell, SingleShellParams, SingleShellPath, SingleShellPolePath,
+};

@@ -1,6 +1,12 @@
 //! Path following. [`volume`]: prescribed cavity volume (passes pressure
-//! maxima; jumps at volume limit points, where pole or arc-length control is needed).
+//! maxima; jumps at volume limit points, where pole or arc-length control is
+//! needed). [`pole`]: prescribed mean displacement of a node set (the pole
+//! cap) with adaptive steps.
 
+pub mod pole;
 pub mod volume;
 
+pub use pole::{
+    trace_displacement_controlled, ControlledPath, ControlledPoint, DisplacementControlParams,
+};
 pub use volume::{solve_volume_controlled, PathPoint, VolumeControlParams};

@@ -45,7 +45,7 @@ impl Default for VolumeControlParams {
     }
 }
 
-fn extrapolate(s0: &State, s1: &State, t: f64) -> State {
+pub(crate) fn extrapolate(s0: &State, s1: &State, t: f64) -> State {
     // s1 + t (s1 - s0), on every field
     let mut s = s1.clone();
     for (a, (x0, x1)) in s

@@ -3,4 +3,7 @@
 
 pub mod single;
 
-pub use single::{SingleShell, SingleShellParams, SingleShellPath, SingleShellPoint};
+pub use single::{
+    PoleControlPoint, SingleShell, SingleShellParams, SingleShellPath, SingleShellPoint,
+    SingleShellPolePath,
+};

@@ -10,11 +10,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::assembly::{Problem, State};
 use crate::constraints::RimSupport;
+use crate::continuation::pole::{trace_displacement_controlled, DisplacementControlParams};
 use crate::continuation::volume::{solve_volume_controlled_observed, VolumeControlParams};
 use crate::error::ShellError;
 use crate::material::NeoHookean;
 use crate::mesh::shell::{names, single_shell, ShellMeshParams};
 use crate::profile::ShellProfile;
+use crate::stability::{state_stability, Stability};
 
 /// Geometry, material, mesh and support of one single shell (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -75,7 +77,87 @@ pub struct SingleShellPath {
     pub points: Vec<SingleShellPoint>,
 }
 
+/// One converged point of a pole-controlled path (no cavity pressure).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PoleControlPoint {
+    /// Prescribed mean vertical displacement `w` of the pole cap (m).
+    pub pole_displacement: f64,
+    /// Total vertical force on the pole cap (N, upward positive; the
+    /// multiplier of the pole constraint).
+    pub pole_force: f64,
+    /// Strain energy `U` (J).
+    pub energy: f64,
+    /// Cavity volume change `dV` (m^3).
+    pub volume_change: f64,
+    /// Newton iterations of this point.
+    pub newton_iterations: usize,
+    /// Inertia counts, if requested ([`crate::stability`]): `controlled` =
+    /// pole held, `free` = pole force held fixed (dead load).
+    pub stability: Option<Stability>,
+}
+
+/// A pole-controlled path with the boundary condition it used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SingleShellPolePath {
+    /// Rim support used.
+    pub support: RimSupport,
+    /// Unknowns of the problem.
+    pub unknowns: usize,
+    /// Nodes of the pole cap.
+    pub pole_cap_nodes: usize,
+    /// The points, starting with the undeformed state.
+    pub points: Vec<PoleControlPoint>,
+    /// Why the trace ended early (`None`: reached the requested end).
+    pub stopped: Option<String>,
+}
+
 impl SingleShell {
+    /// The problem under pole-cap displacement control (mean `u_z` of
+    /// [`names::POLE_CAP`], no cavity pressure).
+    pub fn pole_problem(&self) -> Result<Problem<NeoHookean>, ShellError> {
+        self.problem
+            .clone()
+            .with_mean_displacement_control(names::POLE_CAP, 1)
+    }
+
+    /// Pole-controlled path from the undeformed state (`w = 0`) to
+    /// `w_end` (m), with the inertia of every point if `with_stability`
+    /// (dense eigenvalues: seconds per point on the default mesh).
+    pub fn trace_pole(
+        &self,
+        w_end: f64,
+        params: &DisplacementControlParams,
+        with_stability: bool,
+    ) -> Result<SingleShellPolePath, ShellError> {
+        let problem = self.pole_problem()?;
+        let start = problem.reference_state();
+        let v0 = problem.cavity_volume(&start);
+        let path = trace_displacement_controlled(&problem, &start, 0.0, w_end, params)?;
+        let mut points = Vec::with_capacity(path.points.len());
+        for (pt, st) in path.points.iter().zip(&path.states) {
+            let stability = if with_stability {
+                Some(state_stability(&problem, st, pt.displacement)?)
+            } else {
+                None
+            };
+            points.push(PoleControlPoint {
+                pole_displacement: pt.displacement,
+                pole_force: pt.force,
+                energy: pt.energy,
+                volume_change: pt.volume - v0,
+                newton_iterations: pt.newton.iterations,
+                stability,
+            });
+        }
+        Ok(SingleShellPolePath {
+            support: self.params.support,
+            unknowns: problem.unknowns(),
+            pole_cap_nodes: self.problem.mesh.node_set(names::POLE_CAP).len(),
+            points,
+            stopped: path.stopped.map(|e| e.to_string()),
+        })
+    }
+
     /// Builds mesh and problem.
     pub fn new(params: SingleShellParams) -> Result<Self, ShellError> {
         if !(params.shear_modulus.is_finite() && params.shear_modulus > 0.0) {

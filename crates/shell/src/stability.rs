@@ -1,0 +1,286 @@
+//! Stability of a converged state from the inertia of the tangent.
+//!
+//! The tangent is a KKT matrix `A = [[K, B^T], [B, 0]]` (displacements first,
+//! then the `m` multipliers: element pressures and, where counted, the
+//! control multiplier). For `B` of full row rank `m`, Sylvester's law of
+//! inertia with a null-space basis `Z` of `B` gives
+//!
+//! `inertia(A) = inertia(Z^T K Z) + (m, m, 0)`  (positive, negative, zero),
+//!
+//! so the number of negative eigenvalues of `K` restricted to `null(B)` is
+//! `n_neg(A) - m`. [`kkt_inertia`] counts the eigenvalues of `A` (dense
+//! symmetric eigenvalue decomposition, faer); [`restricted_eigen`] computes
+//! `Z^T K Z` explicitly (full QR of `B^T`) for eigenvalues and modes.
+//!
+//! [`state_stability`] applies both counts to a [`Problem`]:
+//! * *controlled*: all constraints, the control one included (stability
+//!   under the prescribed volume / pole displacement);
+//! * *free*: the control row and column dropped (stability under the
+//!   conjugate load held fixed: pressure control, or a dead pole force;
+//!   at `P = 0` / `F = 0` this is stability of the unloaded shell).
+
+use faer::{Mat, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::assembly::{Problem, State};
+use crate::element::q9p1::PRESSURE_DOFS;
+use crate::error::ShellError;
+use crate::material::Material;
+
+/// Eigenvalue counts of a symmetric matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Inertia {
+    /// Eigenvalues `> tol`.
+    pub positive: usize,
+    /// Eigenvalues `< -tol`.
+    pub negative: usize,
+    /// Eigenvalues with `|lambda| <= tol`.
+    pub zero: usize,
+}
+
+fn lin_err(reason: String) -> ShellError {
+    ShellError::LinearSolve { reason }
+}
+
+/// Sorted eigenvalues of the symmetric matrix `a` (lower triangle read).
+pub fn symmetric_eigenvalues(a: &Mat<f64>) -> Result<Vec<f64>, ShellError> {
+    if a.nrows() != a.ncols() {
+        return Err(lin_err(format!(
+            "{}x{} is not square",
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    let ev = a
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map_err(|e| lin_err(format!("eigenvalues: {e:?}")))?;
+    if ev.iter().all(|v| v.is_finite()) {
+        Ok(ev)
+    } else {
+        Err(lin_err("non-finite eigenvalues".into()))
+    }
+}
+
+/// Inertia of the symmetric `a`; eigenvalues with `|lambda| <= rel_tol max|lambda|` count as zero.
+pub fn inertia(a: &Mat<f64>, rel_tol: f64) -> Result<Inertia, ShellError> {
+    let ev = symmetric_eigenvalues(a)?;
+    let tol = rel_tol * ev.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    Ok(Inertia {
+        positive: ev.iter().filter(|&&v| v > tol).count(),
+        negative: ev.iter().filter(|&&v| v < -tol).count(),
+        zero: ev.iter().filter(|&&v| v.abs() <= tol).count(),
+    })
+}
+
+/// Inertia of `K` restricted to `null(B)` from the inertia of the KKT
+/// matrix `a` whose last `m` rows/columns are the constraints (`B` assumed
+/// of full rank; fails if the counts contradict that).
+pub fn kkt_inertia(a: &Mat<f64>, m: usize, rel_tol: f64) -> Result<Inertia, ShellError> {
+    let full = inertia(a, rel_tol)?;
+    if full.negative < m || full.positive < m {
+        return Err(lin_err(format!(
+            "KKT inertia {full:?} inconsistent with {m} full-rank constraints"
+        )));
+    }
+    Ok(Inertia {
+        positive: full.positive - m,
+        negative: full.negative - m,
+        zero: full.zero,
+    })
+}
+
+/// Eigenvalues (ascending) and modes of `Z^T K Z`, `Z` an orthonormal basis of
+/// `null(B)` (from the full QR of `B^T`), for the KKT matrix `a` with `m`
+/// trailing constraint rows. Modes are returned in the displacement space
+/// (`Z y`, unit norm), one column per eigenvalue.
+pub fn restricted_eigen(a: &Mat<f64>, m: usize) -> Result<(Vec<f64>, Mat<f64>), ShellError> {
+    let n = a.nrows();
+    if a.ncols() != n || m > n {
+        return Err(lin_err(format!(
+            "bad KKT shape {n}x{} with m = {m}",
+            a.ncols()
+        )));
+    }
+    let nu = n - m;
+    let k = a.submatrix(0, 0, nu, nu).to_owned();
+    let bt = a.submatrix(0, nu, nu, m).to_owned();
+    let q = bt.qr().compute_Q();
+    let z = q.submatrix(0, m, nu, nu - m).to_owned();
+    let kz = &k * &z;
+    let zkz = z.transpose() * &kz;
+    let sym = Mat::<f64>::from_fn(nu - m, nu - m, |i, j| 0.5 * (zkz[(i, j)] + zkz[(j, i)]));
+    let evd = sym
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| lin_err(format!("restricted eigen: {e:?}")))?;
+    let s = evd.S().column_vector();
+    let values: Vec<f64> = (0..nu - m).map(|i| s[i]).collect();
+    let modes = &z * evd.U();
+    Ok((values, modes))
+}
+
+/// Participation ratio `(sum v_i^2)^2 / (N sum v_i^4)` of a mode over its
+/// `N` entries: about 1/N for a mode on one dof, O(1) for a global one.
+pub fn participation_ratio(v: &[f64]) -> f64 {
+    let s2: f64 = v.iter().map(|x| x * x).sum();
+    let s4: f64 = v.iter().map(|x| x.powi(4)).sum();
+    if s4 > 0.0 {
+        s2 * s2 / (v.len() as f64 * s4)
+    } else {
+        0.0
+    }
+}
+
+/// Stability counts of a converged state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Stability {
+    /// Inertia of `K` on the null space of all constraints (control included).
+    pub controlled: Inertia,
+    /// Inertia with the control constraint dropped (conjugate load fixed).
+    pub free: Inertia,
+}
+
+impl Stability {
+    /// Stable under the prescribed control (no negative or zero eigenvalue).
+    pub fn stable_controlled(&self) -> bool {
+        self.controlled.negative == 0 && self.controlled.zero == 0
+    }
+
+    /// Stable with the conjugate load held fixed.
+    pub fn stable_free(&self) -> bool {
+        self.free.negative == 0 && self.free.zero == 0
+    }
+}
+
+/// Relative zero tolerance of [`state_stability`].
+pub const ZERO_TOLERANCE: f64 = 1e-11;
+
+/// Symmetrically scaled dense tangent `D A D` at `state` (displacements by
+/// the mesh length `L`, multipliers by `1 / (p_0 L^2)` per unit of their
+/// constraint residual scale of [`Problem::residual_norm`]), divided by
+/// `p_0 L^3`; the scaling changes no inertia (Sylvester).
+pub fn scaled_dense_tangent<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+) -> Result<Mat<f64>, ShellError> {
+    let ev = problem.evaluate(state, target, true)?;
+    let k = ev
+        .tangent
+        .ok_or_else(|| lin_err("tangent missing".into()))?
+        .to_dense();
+    let n = k.nrows();
+    let nu = problem.free_displacements();
+    let l = problem.mesh.length_scale();
+    let p0 = problem
+        .material
+        .reference_pressure()
+        .abs()
+        .max(f64::MIN_POSITIVE);
+    // displacements d = L; element pressures d = p0; the control multiplier
+    // d = p0 L^3 / c with c its residual scale in residual_norm (L^3 for a
+    // volume, L for a displacement), so that every block is O(1).
+    let mut unit = vec![0.0; n];
+    unit[n - 1] = 1.0;
+    let control_scale = 1.0 / problem.residual_norm(&unit);
+    let d: Vec<f64> = (0..n)
+        .map(|i| {
+            if i < nu {
+                l
+            } else if i < n - 1 {
+                p0
+            } else {
+                p0 * l * l * l / control_scale
+            }
+        })
+        .collect();
+    let s = 1.0 / (p0 * l * l * l);
+    Ok(Mat::from_fn(n, n, |i, j| k[(i, j)] * d[i] * d[j] * s))
+}
+
+/// [`Stability`] of `state` (converged for `target`) from the dense KKT inertia.
+pub fn state_stability<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+) -> Result<Stability, ShellError> {
+    let a = scaled_dense_tangent(problem, state, target)?;
+    let n = a.nrows();
+    let m_p = PRESSURE_DOFS * problem.mesh.elements.len();
+    let controlled = kkt_inertia(&a, m_p + 1, ZERO_TOLERANCE)?;
+    let free = kkt_inertia(
+        &a.submatrix(0, 0, n - 1, n - 1).to_owned(),
+        m_p,
+        ZERO_TOLERANCE,
+    )?;
+    Ok(Stability { controlled, free })
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used)]
+    use super::*;
+
+    fn rng(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        }
+    }
+
+    /// Random symmetric indefinite `K` (shifted) and random full-rank `B`.
+    fn kkt(n: usize, m: usize, shift: f64, seed: u64) -> Mat<f64> {
+        let mut r = rng(seed);
+        let g = Mat::<f64>::from_fn(n, n, |_, _| r());
+        let b = Mat::<f64>::from_fn(m, n, |_, _| r());
+        Mat::from_fn(n + m, n + m, |i, j| match (i < n, j < n) {
+            (true, true) => 0.5 * (g[(i, j)] + g[(j, i)]) + if i == j { shift } else { 0.0 },
+            (true, false) => b[(j - n, i)],
+            (false, true) => b[(i - n, j)],
+            (false, false) => 0.0,
+        })
+    }
+
+    #[test]
+    fn kkt_inertia_rule_matches_explicit_null_space() {
+        let mut seen_negative = false;
+        for (case, &(n, m, shift)) in [
+            (12, 3, 0.0),
+            (20, 7, 0.6),
+            (30, 10, -0.4),
+            (25, 1, 1.2),
+            (40, 15, 0.2),
+        ]
+        .iter()
+        .enumerate()
+        {
+            let a = kkt(n, m, shift, 11 + case as u64);
+            let rule = kkt_inertia(&a, m, 1e-12).unwrap();
+            let (vals, modes) = restricted_eigen(&a, m).unwrap();
+            assert_eq!(vals.len(), n - m);
+            let neg = vals.iter().filter(|&&v| v < 0.0).count();
+            assert_eq!(rule.negative, neg, "case {case}");
+            assert_eq!(rule.positive, n - m - neg, "case {case}");
+            assert_eq!(rule.zero, 0);
+            seen_negative |= neg > 0 && neg < n - m;
+            // modes lie in null(B) and are eigenvectors of K
+            for c in 0..n - m {
+                for q in 0..m {
+                    let bv: f64 = (0..n).map(|i| a[(n + q, i)] * modes[(i, c)]).sum();
+                    assert!(bv.abs() < 1e-10, "B v = {bv:e}");
+                }
+            }
+        }
+        assert!(seen_negative);
+    }
+
+    #[test]
+    fn participation_ratio_limits() {
+        let mut v = vec![0.0; 100];
+        v[3] = 1.0;
+        assert!((participation_ratio(&v) - 0.01).abs() < 1e-15);
+        assert!((participation_ratio(&[0.5; 100]) - 1.0).abs() < 1e-12);
+    }
+}
