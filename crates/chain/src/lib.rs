@@ -5,13 +5,13 @@
 //! neighbours is an isothermal ideal gas ([`gas`]); the shells move by
 //! `m u'' + beta u' + U'(u) = F` ([`model`]). The array is driven by a
 //! prescribed tanh displacement of its first or last shell, or by a pressure
-//! pulse in its inlet tube ([`params::Excitation`]); [`simulate`] integrates
+//! pulse in its inlet tube ([`params::Excitation`]); [`simulate()`] integrates
 //! it with DOP853 and reports arrival times, wave speed, switched shells and
 //! the energy budget ([`result::ChainResult`]).
 //!
 //! Module map: [`params`] (inputs), [`layout`] (shell/tube indexing),
 //! [`gas`] (Boyle's law), [`model`] (right-hand side, energy),
-//! [`simulate`] (driver, events, observers), [`result`] (records).
+//! [`mod@simulate`] (driver, events, observers), [`result`] (records).
 
 pub mod error;
 pub mod gas;

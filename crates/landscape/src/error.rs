@@ -52,7 +52,7 @@ pub enum LandscapeError {
     /// The CSV is malformed.
     #[error("landscape table {origin}, line {line}: {why}")]
     Table {
-        /// file name or "<built-in NAME>"
+        /// file name or "&lt;built-in NAME&gt;"
         origin: String,
         /// 1-based line number in the file (0 when not tied to one line)
         line: usize,

@@ -276,7 +276,7 @@ pub struct Overrides {
     /// time-series spacing, e.g. 0.5ms
     #[arg(long)]
     pub dt_out: Option<String>,
-    /// place a (charged) tunable shell: POSITION[:forward|backward|face][:LANDSCAPE]
+    /// place a (charged) tunable shell: POSITION, POSITION:POLARITY or POSITION:POLARITY:LANDSCAPE (polarity face, forward or backward)
     #[arg(long = "tunable")]
     pub tunable: Vec<String>,
 }
