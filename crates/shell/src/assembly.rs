@@ -17,6 +17,8 @@ use faer::Mat;
 
 use crate::cavity::segment_volume;
 use crate::element::q9p1::{self, DISPLACEMENT_DOFS, PRESSURE_DOFS};
+use crate::element::quadrature::gauss3;
+use crate::element::shape::lagrange2;
 use crate::error::ShellError;
 use crate::material::Material;
 use crate::mesh::Mesh;
@@ -27,13 +29,20 @@ pub enum Control {
     /// Prescribed cavity volume `V(u) = V*`; the multiplier is the cavity
     /// pressure `P` (default).
     Volume,
-    /// Prescribed mean displacement component `C(u) = mean_{a in nodes} u_(a, component) = w`
-    /// with no cavity load (`P = 0`). Lagrangian `L = E - F (C(u) - w)`: the
-    /// multiplier `F` is the total force (full revolution, along `component`)
-    /// applied to the node set, shared equally by its nodes.
+    /// Prescribed weighted mean displacement component
+    /// `C(u) = sum_a c_a u_(a, component) = w` (`sum_a c_a = 1`) with no
+    /// cavity load (`P = 0`). Lagrangian `L = E - F (C(u) - w)`: the
+    /// multiplier `F` is the total force (full revolution, along
+    /// `component`) applied to the node set, node `a` carrying `c_a F`.
+    /// Equal weights ([`Problem::with_mean_displacement_control`]) put a
+    /// point force on a node on the axis; surface weights
+    /// ([`Problem::with_surface_mean_displacement_control`]) make `C` the
+    /// area mean of `u` over a surface patch and `F` a uniform traction on it.
     MeanDisplacement {
         /// Node indices.
         nodes: Vec<usize>,
+        /// Weights `c_a` of the nodes (summing to one).
+        weights: Vec<f64>,
         /// Displacement component (0 = r, 1 = z).
         component: usize,
     },
@@ -198,7 +207,85 @@ impl<M: Material> Problem<M> {
                 "node set {set:?} has no free dof of component {component} to control"
             )));
         }
-        self.control = Control::MeanDisplacement { nodes, component };
+        let weights = vec![1.0 / nodes.len() as f64; nodes.len()];
+        self.control = Control::MeanDisplacement {
+            nodes,
+            weights,
+            component,
+        };
+        Ok(self)
+    }
+
+    /// The same problem under [`Control::MeanDisplacement`] of `component`
+    /// with the consistent surface weights `c_a = int N_a dA / A` of the
+    /// reference surface patch formed by the segments of the mesh curve
+    /// `curve` whose three nodes all lie in the node set `set`
+    /// (`dA = 2 pi r ds`): `C` is the area mean of the displacement over
+    /// the patch and the multiplier `F` a uniform traction on it (a node on
+    /// the axis has zero tributary area, so no point force acts there).
+    /// Nodes of `set` outside those segments get weight zero. Fails if the
+    /// set or curve is unknown, no segment lies in the set, or the patch
+    /// has no free dof of that component.
+    pub fn with_surface_mean_displacement_control(
+        mut self,
+        set: &str,
+        curve: &str,
+        component: usize,
+    ) -> Result<Self, ShellError> {
+        if component > 1 || !self.mesh.node_sets.contains_key(set) {
+            return Err(ShellError::InvalidInput(format!(
+                "displacement control on unknown node set {set:?} or component {component}"
+            )));
+        }
+        let nodes = self.mesh.node_set(set).to_vec();
+        let mut weights = vec![0.0; nodes.len()];
+        let rule = gauss3();
+        let mut area = 0.0;
+        for seg in self.mesh.curve(curve) {
+            let local: Option<Vec<usize>> = seg
+                .iter()
+                .map(|n| nodes.iter().position(|m| m == n))
+                .collect();
+            let Some(local) = local else { continue };
+            for &(s, ws) in &rule {
+                let (n, dn) = lagrange2(s);
+                let mut x = [0.0; 2];
+                let mut dx = [0.0; 2];
+                for a in 0..3 {
+                    for k in 0..2 {
+                        x[k] += n[a] * self.mesh.nodes[seg[a]][k];
+                        dx[k] += dn[a] * self.mesh.nodes[seg[a]][k];
+                    }
+                }
+                let da = ws * 2.0 * std::f64::consts::PI * x[0] * dx[0].hypot(dx[1]);
+                area += da;
+                for a in 0..3 {
+                    weights[local[a]] += n[a] * da;
+                }
+            }
+        }
+        if !(area.is_finite() && area > 0.0) {
+            return Err(ShellError::InvalidInput(format!(
+                "no segment of curve {curve:?} lies in node set {set:?}"
+            )));
+        }
+        for c in &mut weights {
+            *c /= area;
+        }
+        if !nodes
+            .iter()
+            .zip(&weights)
+            .any(|(&n, &c)| c != 0.0 && self.dof_map[2 * n + component].is_some())
+        {
+            return Err(ShellError::InvalidInput(format!(
+                "surface patch of {set:?} has no free dof of component {component} to control"
+            )));
+        }
+        self.control = Control::MeanDisplacement {
+            nodes,
+            weights,
+            component,
+        };
         Ok(self)
     }
 
@@ -218,13 +305,15 @@ impl<M: Material> Problem<M> {
     pub fn controlled_value(&self, state: &State) -> f64 {
         match &self.control {
             Control::Volume => self.cavity_volume(state),
-            Control::MeanDisplacement { nodes, component } => {
-                nodes
-                    .iter()
-                    .map(|&n| state.displacement[n][*component])
-                    .sum::<f64>()
-                    / nodes.len().max(1) as f64
-            }
+            Control::MeanDisplacement {
+                nodes,
+                weights,
+                component,
+            } => nodes
+                .iter()
+                .zip(weights)
+                .map(|(&n, &c)| c * state.displacement[n][*component])
+                .sum::<f64>(),
         }
     }
 
@@ -402,10 +491,13 @@ impl<M: Material> Problem<M> {
         }
         match &self.control {
             Control::Volume => g[ip] = -(volume - target),
-            Control::MeanDisplacement { nodes, component } => {
-                let w = 1.0 / nodes.len() as f64;
+            Control::MeanDisplacement {
+                nodes,
+                weights,
+                component,
+            } => {
                 let mut c = 0.0;
-                for &node in nodes {
+                for (&node, &w) in nodes.iter().zip(weights) {
                     c += w * state.displacement[node][*component];
                     if let Some(i) = self.dof_map[2 * node + component] {
                         g[i] -= big_p * w;
@@ -504,6 +596,36 @@ mod tests {
         assert!(p.residual_norm(&ev.residual) < 1e-14);
         assert!(quarter_sphere()
             .with_mean_displacement_control("nowhere", 1)
+            .is_err());
+    }
+
+    #[test]
+    fn surface_mean_displacement_control_weights_and_derivatives() {
+        // the whole inner surface: weights are int N_a dA / A, the axis node's is ~0
+        let p = quarter_sphere()
+            .with_surface_mean_displacement_control("inner", "inner", 1)
+            .unwrap();
+        let Control::MeanDisplacement { nodes, weights, .. } = p.control() else {
+            panic!("not displacement control");
+        };
+        assert_eq!(nodes.len(), weights.len());
+        assert!((weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        for (&n, &c) in nodes.iter().zip(weights) {
+            if p.mesh.nodes[n][0] < 1e-12 {
+                assert!(c.abs() < 1e-2, "axis node weight {c}");
+            } else {
+                assert!(c > 0.0, "node {n} weight {c}");
+            }
+        }
+        // a rigid vertical translation moves the mean by the same amount
+        let mut s = p.reference_state();
+        for u in &mut s.displacement {
+            u[1] = 0.3;
+        }
+        assert!((p.controlled_value(&s) - 0.3).abs() < 1e-12);
+        check_derivatives(&p, 0.05, |s| p.controlled_value(s));
+        assert!(quarter_sphere()
+            .with_surface_mean_displacement_control("inner", "nowhere", 1)
             .is_err());
     }
 }

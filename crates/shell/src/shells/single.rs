@@ -2,9 +2,13 @@
 //! [`crate::mesh::shell::single_shell`], incompressible neo-Hookean
 //! material, rim support from [`RimSupport`].
 //!
-//! Pole displacement `u_pole` = mean vertical displacement of the
-//! [`names::POLE_CAP`] nodes (inner nodes with `r <= T`), the robust choice
-//! of spec 3.
+//! Pole displacement `u_pole` = area mean of the vertical displacement
+//! over the [`names::POLE_CAP`] patch of the inner surface (inner nodes with
+//! `r <= T`, weights `int N_a dA / A`), the robust choice of spec 3. Under
+//! pole control its conjugate force is a uniform traction on that patch.
+//! (An equal-weight node mean would put a point force on the axis node:
+//! in 3D a point load, which pulls that node out as a spike until the
+//! element at the pole inverts.)
 
 use serde::{Deserialize, Serialize};
 
@@ -112,12 +116,15 @@ pub struct SingleShellPolePath {
 }
 
 impl SingleShell {
-    /// The problem under pole-cap displacement control (mean `u_z` of
-    /// [`names::POLE_CAP`], no cavity pressure).
+    /// The problem under pole-cap displacement control (area mean of
+    /// `u_z` over the [`names::POLE_CAP`] patch of the inner surface, no
+    /// cavity pressure).
     pub fn pole_problem(&self) -> Result<Problem<NeoHookean>, ShellError> {
-        self.problem
-            .clone()
-            .with_mean_displacement_control(names::POLE_CAP, 1)
+        self.problem.clone().with_surface_mean_displacement_control(
+            names::POLE_CAP,
+            names::CAVITY,
+            1,
+        )
     }
 
     /// Pole-controlled path from the undeformed state (`w = 0`) to
@@ -176,10 +183,17 @@ impl SingleShell {
         Ok(Self { params, problem })
     }
 
-    /// Mean vertical displacement of the pole cap.
+    /// Pole displacement: area mean of `u_z` over the pole cap (as
+    /// [`Self::pole_problem`] controls it); the node mean if the cap
+    /// holds no whole segment of the inner surface.
     pub fn pole_displacement(&self, state: &State) -> f64 {
-        let cap = self.problem.mesh.node_set(names::POLE_CAP);
-        cap.iter().map(|&n| state.displacement[n][1]).sum::<f64>() / cap.len().max(1) as f64
+        match self.pole_problem() {
+            Ok(p) => p.controlled_value(state),
+            Err(_) => {
+                let cap = self.problem.mesh.node_set(names::POLE_CAP);
+                cap.iter().map(|&n| state.displacement[n][1]).sum::<f64>() / cap.len().max(1) as f64
+            }
+        }
     }
 
     /// Volume-controlled path through `volume_changes` (m^3) from the
