@@ -202,45 +202,11 @@ impl DenseOutput {
         y_old: &[f64],
     ) {
         let (t, h) = (self.t_old, self.h);
-        // stage 14
-        {
-            let ks = [&k[0], &k[6], &k[7], &k[8], &k[9], &k[10], &k[11], &k[12]];
-            let a = A[13];
-            combo(
-                ytmp,
-                y_old,
-                h,
-                ks.map(|v| &v[..]),
-                [a[0], a[6], a[7], a[8], a[9], a[10], a[11], a[12]],
-            );
-        }
-        sys.rhs(t + C[13] * h, ytmp, &mut k[13]);
-        // stage 15
-        {
-            let ks = [&k[0], &k[5], &k[6], &k[7], &k[10], &k[11], &k[12], &k[13]];
-            let a = A[14];
-            combo(
-                ytmp,
-                y_old,
-                h,
-                ks.map(|v| &v[..]),
-                [a[0], a[5], a[6], a[7], a[10], a[11], a[12], a[13]],
-            );
-        }
-        sys.rhs(t + C[14] * h, ytmp, &mut k[14]);
-        // stage 16
-        {
-            let ks = [&k[0], &k[5], &k[6], &k[7], &k[8], &k[12], &k[13], &k[14]];
-            let a = A[15];
-            combo(
-                ytmp,
-                y_old,
-                h,
-                ks.map(|v| &v[..]),
-                [a[0], a[5], a[6], a[7], a[8], a[12], a[13], a[14]],
-            );
-        }
-        sys.rhs(t + C[15] * h, ytmp, &mut k[15]);
+        // stages 14, 15, 16 (Hairer's k10, k2, k3 of CONTD8), listing the
+        // non-zero a_sj of the extended tableau
+        extra_stage(sys, k, ytmp, y_old, t, h, 13, [0, 6, 7, 8, 9, 10, 11, 12]);
+        extra_stage(sys, k, ytmp, y_old, t, h, 14, [0, 5, 6, 7, 10, 11, 12, 13]);
+        extra_stage(sys, k, ytmp, y_old, t, h, 15, [0, 5, 6, 7, 8, 12, 13, 14]);
         self.stages_ready = true;
     }
 
@@ -348,6 +314,25 @@ impl DenseSource<'_> {
     pub(crate) fn is_ready(&self) -> bool {
         self.dense.stages_ready
     }
+}
+
+/// One extra stage: `k[s] = f(t + c_s h, y_old + h sum_j a_sj k[j])` over the
+/// listed `js` (all `< s`).
+#[allow(clippy::too_many_arguments)]
+fn extra_stage(
+    sys: &mut (dyn OdeSystem + '_),
+    k: &mut [Vec<f64>; 16],
+    ytmp: &mut [f64],
+    y_old: &[f64],
+    t: f64,
+    h: f64,
+    s: usize,
+    js: [usize; 8],
+) {
+    let (done, rest) = k.split_at_mut(s);
+    let a = A[s];
+    combo(ytmp, y_old, h, js.map(|j| &done[j][..]), js.map(|j| a[j]));
+    sys.rhs(t + C[s] * h, ytmp, &mut rest[0]);
 }
 
 #[cfg(test)]
