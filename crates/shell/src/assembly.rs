@@ -12,6 +12,10 @@
 //!
 //! `G = (dE/du - P dV/du, dE/dp, -(V - V*))`,
 //! `K = [[K_uu - P d^2V/du^2, K_up, -dV/du], [K_pu, 0, 0], [-dV/du^T, 0, 0]]`.
+//!
+//! Other controls ([`Control`]): a prescribed weighted mean displacement
+//! (multiplier = the force on the node set, no cavity load), or a
+//! prescribed cavity pressure (volume free; the multiplier pinned).
 
 use faer::Mat;
 
@@ -46,6 +50,13 @@ pub enum Control {
         /// Displacement component (0 = r, 1 = z).
         component: usize,
     },
+    /// Prescribed cavity pressure `P = P*` (the `target` of
+    /// [`Problem::evaluate`]), a dead follower load with no volume
+    /// constraint: the last unknown is pinned to `P*` (residual `P - P*`,
+    /// unit diagonal, no coupling), so the system stays symmetric and the
+    /// displacement rows see `P*` itself. `P* = 0` is the unloaded shell,
+    /// whose equilibria are the stationary points of the strain energy.
+    Pressure,
 }
 
 /// Displacements, element pressures and cavity pressure.
@@ -295,16 +306,25 @@ impl<M: Material> Problem<M> {
         self
     }
 
+    /// The same problem under [`Control::Pressure`] (prescribed cavity
+    /// pressure, volume free).
+    pub fn with_pressure_control(mut self) -> Self {
+        self.control = Control::Pressure;
+        self
+    }
+
     /// The control of the last unknown.
     pub fn control(&self) -> &Control {
         &self.control
     }
 
     /// Controlled quantity `C(u)` of [`Control::MeanDisplacement`]; under
-    /// volume control the cavity volume.
+    /// volume control the cavity volume, under pressure control the
+    /// cavity pressure.
     pub fn controlled_value(&self, state: &State) -> f64 {
         match &self.control {
             Control::Volume => self.cavity_volume(state),
+            Control::Pressure => state.cavity_pressure,
             Control::MeanDisplacement {
                 nodes,
                 weights,
@@ -380,9 +400,11 @@ impl<M: Material> Problem<M> {
         x
     }
 
-    /// Normalised residual norm: force entries scaled by `p_0 L^2`, volume
-    /// entries by `L^3` (`L` the mesh length scale, `p_0` the material's
-    /// reference pressure).
+    /// Normalised residual norm: force entries scaled by `p_0 L^2`, the
+    /// element (incompressibility) entries by `L^3`, the control entry by
+    /// its own scale (`L^3` for a volume, `L` for a displacement, `p_0` for
+    /// a pressure); `L` the mesh length scale, `p_0` the material's
+    /// reference pressure.
     pub fn residual_norm(&self, g: &[f64]) -> f64 {
         let l = self.mesh.length_scale();
         let fs = self
@@ -395,11 +417,19 @@ impl<M: Material> Problem<M> {
         let vs = match self.control {
             Control::Volume => l * l * l,
             Control::MeanDisplacement { .. } => l,
+            Control::Pressure => fs / (l * l),
         };
+        let last = g.len().saturating_sub(1);
         g.iter()
             .enumerate()
             .map(|(i, v)| {
-                let s = if i < self.n_free { fs } else { vs };
+                let s = if i < self.n_free {
+                    fs
+                } else if i < last {
+                    l * l * l
+                } else {
+                    vs
+                };
                 (v / s) * (v / s)
             })
             .sum::<f64>()
@@ -421,7 +451,12 @@ impl<M: Material> Problem<M> {
             per_element * self.mesh.elements.len() + 38 * self.mesh.curve(&self.cavity_curve).len();
         let mut k = with_tangent.then(|| Tangent::with_capacity(n, capacity));
         let mut energy = 0.0;
-        let big_p = state.cavity_pressure;
+        let pressure_control = self.control == Control::Pressure;
+        let big_p = if pressure_control {
+            target
+        } else {
+            state.cavity_pressure
+        };
         let ip = n - 1;
         for (e, conn) in self.mesh.elements.iter().enumerate() {
             let mut xr = [[0.0; 2]; 9];
@@ -467,10 +502,11 @@ impl<M: Material> Problem<M> {
         }
         let mut volume = 0.0;
         let volume_control = self.control == Control::Volume;
+        let cavity_load = volume_control || pressure_control;
         for seg in self.mesh.curve(&self.cavity_curve) {
             let sv = segment_volume(&self.current(state, seg));
             volume += sv.volume;
-            if !volume_control {
+            if !cavity_load {
                 continue;
             }
             let eqs: [Option<usize>; 6] =
@@ -479,8 +515,13 @@ impl<M: Material> Problem<M> {
                 let Some(i) = eq1 else { continue };
                 g[*i] -= big_p * sv.gradient[d1];
                 if let Some(k) = k.as_mut() {
-                    k.push(*i, ip, -sv.gradient[d1]);
-                    k.push(ip, *i, -sv.gradient[d1]);
+                    let coupling = if volume_control {
+                        -sv.gradient[d1]
+                    } else {
+                        0.0
+                    };
+                    k.push(*i, ip, coupling);
+                    k.push(ip, *i, coupling);
                     for (d2, eq2) in eqs.iter().enumerate() {
                         if let Some(j) = eq2 {
                             k.push(*i, *j, -big_p * sv.hessian[d1][d2]);
@@ -491,6 +532,12 @@ impl<M: Material> Problem<M> {
         }
         match &self.control {
             Control::Volume => g[ip] = -(volume - target),
+            Control::Pressure => {
+                g[ip] = state.cavity_pressure - target;
+                if let Some(k) = k.as_mut() {
+                    k.push(ip, ip, 1.0);
+                }
+            }
             Control::MeanDisplacement {
                 nodes,
                 weights,
@@ -582,6 +629,44 @@ mod tests {
     fn global_tangent_matches_finite_differences_of_residual() {
         let p = quarter_sphere();
         check_derivatives(&p, 2.0, |s| p.cavity_volume(s));
+    }
+
+    #[test]
+    fn pressure_control_matches_finite_differences() {
+        let p = quarter_sphere().with_pressure_control();
+        let target = 0.7;
+        let n = p.unknowns();
+        let dx: Vec<f64> = (0..n).map(|i| 0.03 * ((i as f64) * 0.77).sin()).collect();
+        let s = p.update(&p.reference_state(), &dx, 1.0);
+        let ev = p.evaluate(&s, target, true).unwrap();
+        let k = ev.tangent.unwrap().to_dense();
+        let h = 1e-6;
+        // potential of the dead follower pressure: E - P* V
+        let pot = |s: &State| {
+            let e = p.evaluate(s, target, false).unwrap();
+            e.energy - target * e.volume
+        };
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let gp = p.evaluate(&p.update(&s, &e, h), target, false).unwrap();
+            let gm = p.evaluate(&p.update(&s, &e, -h), target, false).unwrap();
+            for i in 0..n {
+                let fd = (gp.residual[i] - gm.residual[i]) / (2.0 * h);
+                assert!((fd - k[(i, j)]).abs() < 1e-6, "K({i},{j})");
+            }
+            if j < n - 1 {
+                let fd = (pot(&p.update(&s, &e, h)) - pot(&p.update(&s, &e, -h))) / (2.0 * h);
+                assert!((fd - ev.residual[j]).abs() < 1e-7, "G({j})");
+            }
+        }
+        // the last row pins P to P*; symmetric tangent
+        assert!((ev.residual[n - 1] - (s.cavity_pressure - target)).abs() < 1e-15);
+        for i in 0..n {
+            for j in 0..n {
+                assert!((k[(i, j)] - k[(j, i)]).abs() < 1e-9);
+            }
+        }
     }
 
     #[test]

@@ -7,11 +7,13 @@
 //! solves via faer), [`continuation`] (volume control), [`mod@reference`]
 //! (closed-form solutions for verification), [`profile`] (shell meridians),
 //! [`constraints`] (rim supports), [`shells`] (shell set-ups), [`stability`]
-//! (inertia of the tangent).
+//! (inertia of the tangent), [`analysis`] (paths through snap-through,
+//! stationary states, bistability, landscapes).
 
 // Index loops mirror the index notation of the tensor formulas.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod assembly;
 pub mod cavity;
 pub mod constraints;
@@ -27,6 +29,7 @@ pub mod solver;
 pub mod stability;
 pub mod tensor;
 
+pub use analysis::{analyse_single, AnalysisParams, ShellAnalysis};
 pub use assembly::{Problem, State};
 pub use constraints::RimSupport;
 pub use continuation::{

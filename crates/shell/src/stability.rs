@@ -12,6 +12,13 @@
 //! symmetric eigenvalue decomposition, faer); [`restricted_eigen`] computes
 //! `Z^T K Z` explicitly (full QR of `B^T`) for eigenvalues and modes.
 //!
+//! For the states of a [`Problem`] the inertia of `A` comes from a sparse
+//! Bunch-Kaufman `L B L^T` factorisation ([`crate::solver::ldlt`],
+//! [`StabilityAnalyser`], [`state_stability_sparse`]; milliseconds on the
+//! default single-shell mesh) or, for verification, from the dense
+//! eigenvalues ([`state_stability_dense`]); both factorise the same
+//! symmetrically scaled tangent ([`tangent_scaling`]).
+//!
 //! [`state_stability`] applies both counts to a [`Problem`]:
 //! * *controlled*: all constraints, the control one included (stability
 //!   under the prescribed volume / pole displacement);
@@ -22,10 +29,11 @@
 use faer::{Mat, Side};
 use serde::{Deserialize, Serialize};
 
-use crate::assembly::{Problem, State};
+use crate::assembly::{Problem, State, Tangent};
 use crate::element::q9p1::PRESSURE_DOFS;
 use crate::error::ShellError;
 use crate::material::Material;
+use crate::solver::ldlt::SparseLblt;
 
 /// Eigenvalue counts of a symmetric matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -76,17 +84,7 @@ pub fn inertia(a: &Mat<f64>, rel_tol: f64) -> Result<Inertia, ShellError> {
 /// matrix `a` whose last `m` rows/columns are the constraints (`B` assumed
 /// of full rank; fails if the counts contradict that).
 pub fn kkt_inertia(a: &Mat<f64>, m: usize, rel_tol: f64) -> Result<Inertia, ShellError> {
-    let full = inertia(a, rel_tol)?;
-    if full.negative < m || full.positive < m {
-        return Err(lin_err(format!(
-            "KKT inertia {full:?} inconsistent with {m} full-rank constraints"
-        )));
-    }
-    Ok(Inertia {
-        positive: full.positive - m,
-        negative: full.negative - m,
-        zero: full.zero,
-    })
+    restrict_kkt(inertia(a, rel_tol)?, m)
 }
 
 /// Eigenvalues (ascending) and modes of `Z^T K Z`, `Z` an orthonormal basis of
@@ -154,21 +152,15 @@ impl Stability {
 /// Relative zero tolerance of [`state_stability`].
 pub const ZERO_TOLERANCE: f64 = 1e-11;
 
-/// Symmetrically scaled dense tangent `D A D` at `state` (displacements by
-/// the mesh length `L`, multipliers by `1 / (p_0 L^2)` per unit of their
-/// constraint residual scale of [`Problem::residual_norm`]), divided by
-/// `p_0 L^3`; the scaling changes no inertia (Sylvester).
-pub fn scaled_dense_tangent<M: Material>(
-    problem: &Problem<M>,
-    state: &State,
-    target: f64,
-) -> Result<Mat<f64>, ShellError> {
-    let ev = problem.evaluate(state, target, true)?;
-    let k = ev
-        .tangent
-        .ok_or_else(|| lin_err("tangent missing".into()))?
-        .to_dense();
-    let n = k.nrows();
+/// Diagonal scaling `(d, s)` of the tangent of `problem`: [`scaled_dense_tangent`]
+/// and the sparse path factorise `s D A D` with `D = diag(d)`.
+///
+/// Displacements `d = L` (the mesh length scale), element pressures
+/// `d = p_0`, the control multiplier `d = p_0 L^3 / c` with `c` its residual
+/// scale in [`Problem::residual_norm`] (`L^3` for a volume, `L` for a
+/// displacement), and `s = 1 / (p_0 L^3)`, so that every block is O(1).
+pub fn tangent_scaling<M: Material>(problem: &Problem<M>) -> (Vec<f64>, f64) {
+    let n = problem.unknowns();
     let nu = problem.free_displacements();
     let l = problem.mesh.length_scale();
     let p0 = problem
@@ -176,9 +168,6 @@ pub fn scaled_dense_tangent<M: Material>(
         .reference_pressure()
         .abs()
         .max(f64::MIN_POSITIVE);
-    // displacements d = L; element pressures d = p0; the control multiplier
-    // d = p0 L^3 / c with c its residual scale in residual_norm (L^3 for a
-    // volume, L for a displacement), so that every block is O(1).
     let mut unit = vec![0.0; n];
     unit[n - 1] = 1.0;
     let control_scale = 1.0 / problem.residual_norm(&unit);
@@ -193,17 +182,38 @@ pub fn scaled_dense_tangent<M: Material>(
             }
         })
         .collect();
-    let s = 1.0 / (p0 * l * l * l);
-    Ok(Mat::from_fn(n, n, |i, j| k[(i, j)] * d[i] * d[j] * s))
+    (d, 1.0 / (p0 * l * l * l))
 }
 
-/// [`Stability`] of `state` (converged for `target`) from the dense KKT inertia.
-pub fn state_stability<M: Material>(
+/// Symmetrically scaled dense tangent `s D A D` at `state` ([`tangent_scaling`]);
+/// the scaling changes no inertia (Sylvester).
+pub fn scaled_dense_tangent<M: Material>(
     problem: &Problem<M>,
     state: &State,
     target: f64,
+) -> Result<Mat<f64>, ShellError> {
+    let ev = problem.evaluate(state, target, true)?;
+    let k = ev
+        .tangent
+        .ok_or_else(|| lin_err("tangent missing".into()))?;
+    scale_dense(problem, &k)
+}
+
+fn scale_dense<M: Material>(problem: &Problem<M>, k: &Tangent) -> Result<Mat<f64>, ShellError> {
+    let k = k.to_dense();
+    let n = k.nrows();
+    let (d, s) = tangent_scaling(problem);
+    if d.len() != n {
+        return Err(lin_err(format!("tangent {n}x{n} vs {} unknowns", d.len())));
+    }
+    Ok(Mat::from_fn(n, n, |i, j| k[(i, j)] * d[i] * d[j] * s))
+}
+
+fn dense_stability<M: Material>(
+    problem: &Problem<M>,
+    k: &Tangent,
 ) -> Result<Stability, ShellError> {
-    let a = scaled_dense_tangent(problem, state, target)?;
+    let a = scale_dense(problem, k)?;
     let n = a.nrows();
     let m_p = PRESSURE_DOFS * problem.mesh.elements.len();
     let controlled = kkt_inertia(&a, m_p + 1, ZERO_TOLERANCE)?;
@@ -213,6 +223,185 @@ pub fn state_stability<M: Material>(
         ZERO_TOLERANCE,
     )?;
     Ok(Stability { controlled, free })
+}
+
+/// [`Stability`] of `state` (converged for `target`): [`state_stability_sparse`]
+/// (falling back to [`state_stability_dense`] should the sparse LBLT break down).
+pub fn state_stability<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+) -> Result<Stability, ShellError> {
+    StabilityAnalyser::default().classify(problem, state, target)
+}
+
+/// [`Stability`] of `state` from the dense symmetric eigenvalues of the
+/// scaled KKT tangent ([`scaled_dense_tangent`], `O(n^3)`: seconds on the
+/// default single-shell mesh); the reference for [`state_stability_sparse`].
+pub fn state_stability_dense<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+) -> Result<Stability, ShellError> {
+    let k = problem
+        .evaluate(state, target, true)?
+        .tangent
+        .ok_or_else(|| lin_err("tangent missing".into()))?;
+    dense_stability(problem, &k)
+}
+
+/// [`Stability`] of `state` from sparse LBLT factorisations
+/// ([`crate::solver::ldlt::SparseLblt`]) of the same scaled tangent as
+/// [`state_stability_dense`], without dense fallback. For many states of one
+/// problem use a [`StabilityAnalyser`] (symbolic analyses reused).
+pub fn state_stability_sparse<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+) -> Result<Stability, ShellError> {
+    let mut analyser = StabilityAnalyser {
+        dense_fallback: false,
+        ..Default::default()
+    };
+    analyser.classify(problem, state, target)
+}
+
+/// Inertia of `K` on `null(B)` from the full KKT inertia `full` with `m`
+/// full-rank constraints; fails if the counts contradict that.
+fn restrict_kkt(full: Inertia, m: usize) -> Result<Inertia, ShellError> {
+    if full.negative < m || full.positive < m {
+        return Err(lin_err(format!(
+            "KKT inertia {full:?} inconsistent with {m} full-rank constraints"
+        )));
+    }
+    Ok(Inertia {
+        positive: full.positive - m,
+        negative: full.negative - m,
+        zero: full.zero,
+    })
+}
+
+/// Reusable sparse stability classification of the states of one problem
+/// (e.g. every step of a continuation).
+///
+/// Holds two [`SparseLblt`] factorisations with their symbolic analyses:
+/// one of the full scaled KKT tangent `s D A D` ([`tangent_scaling`];
+/// *controlled*: inertia minus `m_p + 1` constraints), and one of the
+/// tangent with the control row and column dropped (*free*: minus `m_p`),
+/// whose triplets are the full ones filtered, hence also a fixed pattern.
+/// The counts equal those of [`state_stability_dense`] (same scaling, same
+/// relative zero tolerance [`ZERO_TOLERANCE`], applied to the LBLT pivots
+/// instead of the eigenvalues).
+///
+/// ```no_run
+/// # use shell::stability::StabilityAnalyser;
+/// # fn demo(problem: &shell::Problem<shell::NeoHookean>, states: &[(shell::State, f64)]) -> Result<(), shell::ShellError> {
+/// let mut analyser = StabilityAnalyser::default();
+/// for (state, target) in states {
+///     let s = analyser.classify(problem, state, *target)?;
+///     println!("{} negative (control held)", s.controlled.negative);
+/// }
+/// # Ok(()) }
+/// ```
+#[derive(Debug)]
+pub struct StabilityAnalyser {
+    /// Full KKT tangent (control constraint included).
+    pub controlled: SparseLblt,
+    /// Tangent without the control row and column.
+    pub free: SparseLblt,
+    /// On an LBLT breakdown (a zero pivot the intranode pivoting could not
+    /// avoid), classify with the dense eigenvalues instead of failing (default true).
+    pub dense_fallback: bool,
+    /// Classifications that fell back to the dense eigenvalues.
+    pub dense_fallbacks: usize,
+    free_tangent: Tangent,
+}
+
+impl Default for StabilityAnalyser {
+    fn default() -> Self {
+        Self {
+            controlled: SparseLblt::new(ZERO_TOLERANCE),
+            free: SparseLblt::new(ZERO_TOLERANCE),
+            dense_fallback: true,
+            dense_fallbacks: 0,
+            free_tangent: Tangent {
+                size: 0,
+                rows: Vec::new(),
+                cols: Vec::new(),
+                values: Vec::new(),
+            },
+        }
+    }
+}
+
+impl StabilityAnalyser {
+    /// Symbolic analyses done so far by both factorisations (2 for one problem).
+    pub fn symbolic_factorisations(&self) -> usize {
+        self.controlled.symbolic_factorisations + self.free.symbolic_factorisations
+    }
+
+    /// [`Stability`] of `state` (converged for `target`): evaluates the tangent
+    /// and calls [`Self::classify_tangent`].
+    pub fn classify<M: Material>(
+        &mut self,
+        problem: &Problem<M>,
+        state: &State,
+        target: f64,
+    ) -> Result<Stability, ShellError> {
+        let k = problem
+            .evaluate(state, target, true)?
+            .tangent
+            .ok_or_else(|| lin_err("tangent missing".into()))?;
+        self.classify_tangent(problem, &k)
+    }
+
+    /// [`Stability`] from the (unscaled) tangent `k` of `problem`, as
+    /// returned by [`Problem::evaluate`].
+    pub fn classify_tangent<M: Material>(
+        &mut self,
+        problem: &Problem<M>,
+        k: &Tangent,
+    ) -> Result<Stability, ShellError> {
+        match self.classify_sparse(problem, k) {
+            Err(ShellError::LinearSolve { .. }) if self.dense_fallback => {
+                self.dense_fallbacks += 1;
+                dense_stability(problem, k)
+            }
+            r => r,
+        }
+    }
+
+    fn classify_sparse<M: Material>(
+        &mut self,
+        problem: &Problem<M>,
+        k: &Tangent,
+    ) -> Result<Stability, ShellError> {
+        let n = k.size;
+        let (d, s) = tangent_scaling(problem);
+        if d.len() != n || n < 2 {
+            return Err(ShellError::InvalidInput(format!(
+                "tangent {n}x{n} vs {} unknowns",
+                d.len()
+            )));
+        }
+        let m_p = PRESSURE_DOFS * problem.mesh.elements.len();
+        let controlled = restrict_kkt(self.controlled.factorize_scaled(k, &d, s)?, m_p + 1)?;
+        let last = n - 1;
+        let f = &mut self.free_tangent;
+        f.size = last;
+        f.rows.clear();
+        f.cols.clear();
+        f.values.clear();
+        for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
+            if i != last && j != last {
+                f.rows.push(i);
+                f.cols.push(j);
+                f.values.push(v);
+            }
+        }
+        let free = restrict_kkt(self.free.factorize_scaled(f, &d[..last], s)?, m_p)?;
+        Ok(Stability { controlled, free })
+    }
 }
 
 #[cfg(test)]

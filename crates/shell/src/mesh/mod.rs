@@ -44,3 +44,43 @@ impl Mesh {
             .max(f64::MIN_POSITIVE)
     }
 }
+
+impl Mesh {
+    /// Row-sum lumped volume of every node, `m_a = int_V N_a dV` over the
+    /// solid of revolution (`dV = 2 pi R dA`, 3x3 Gauss). Positive for the
+    /// Lagrange Q9 element (tensor products of Simpson weights on a
+    /// parallelogram); the metric of [`crate::solver::relax`].
+    pub fn lumped_volumes(&self) -> Vec<f64> {
+        use crate::element::quadrature::gauss3;
+        use crate::element::shape::q9;
+        let mut m = vec![0.0; self.nodes.len()];
+        for conn in &self.elements {
+            for (xi, wx) in gauss3() {
+                for (eta, wy) in gauss3() {
+                    let (n, dn) = q9(xi, eta);
+                    let mut j = [[0.0; 2]; 2];
+                    let mut r = 0.0;
+                    for a in 0..9 {
+                        let x = self.nodes[conn[a]];
+                        r += n[a] * x[0];
+                        for k in 0..2 {
+                            for l in 0..2 {
+                                j[k][l] += x[k] * dn[a][l];
+                            }
+                        }
+                    }
+                    let dv = wx
+                        * wy
+                        * 2.0
+                        * std::f64::consts::PI
+                        * r
+                        * (j[0][0] * j[1][1] - j[0][1] * j[1][0]);
+                    for a in 0..9 {
+                        m[conn[a]] += n[a] * dv;
+                    }
+                }
+            }
+        }
+        m
+    }
+}

@@ -165,6 +165,41 @@ impl SingleShell {
         })
     }
 
+    /// The mirrored initial guess of the inverted state (spec 3: a direct
+    /// route to the inverted branch): the mid-surface of the band,
+    /// `m(r) = (r, h(r)) + T/2 n(r)`, is mirrored about the rim's
+    /// mid-plane `z = T/2`, and every node is put back at its distance
+    /// through the thickness along the normal of the mirrored mid-surface
+    /// on its +z side (the cavity side stays the inner surface, the
+    /// thickness is kept, the flat rim does not move). Element pressures
+    /// at the reference value.
+    pub fn inverted_guess(&self) -> State {
+        let mesh = &self.problem.mesh;
+        let profile = &self.params.profile;
+        let nj = 2 * self.params.mesh.n_through + 1;
+        let t_full = profile.thickness;
+        let mut state = self.problem.reference_state();
+        for (n, x) in mesh.nodes.iter().enumerate() {
+            let (i, j) = (n / nj, n % nj);
+            let r = mesh.nodes[nj * i][0];
+            if r >= profile.radius {
+                continue;
+            }
+            let frac = j as f64 / (nj - 1) as f64;
+            let h = profile.inner_height(r);
+            let d = profile.inner_slope(r);
+            let s = (1.0 + d * d).sqrt();
+            // mid-surface point and its mirror about z = T/2
+            let mid = [r - 0.5 * t_full * d / s, h + 0.5 * t_full / s];
+            let mirrored = [mid[0], t_full - mid[1]];
+            // +z normal of the mirrored mid-surface: (h', 1) / s
+            let off = (frac - 0.5) * t_full;
+            let target = [mirrored[0] + off * d / s, mirrored[1] + off / s];
+            state.displacement[n] = [target[0] - x[0], target[1] - x[1]];
+        }
+        state
+    }
+
     /// Builds mesh and problem.
     pub fn new(params: SingleShellParams) -> Result<Self, ShellError> {
         if !(params.shear_modulus.is_finite() && params.shear_modulus > 0.0) {

@@ -1,0 +1,763 @@
+//! Path analysis of a single shell (spec sections 3 and 3.1): branches,
+//! snaps, stationary states, bistability, and the energy landscape.
+//!
+//! Procedure ([`analyse_single`]):
+//! 1. **Inverted state**: relaxation at zero cavity pressure
+//!    ([`crate::solver::relax()`]) from the mirrored initial guess
+//!    ([`SingleShell::inverted_guess`]). If it comes back to the natural
+//!    state (pole within `H/10` of 0), the shell has no inverted state at
+//!    `p = 0`: monostable.
+//! 2. **Branches** by volume control with adaptive steps, each traced to
+//!    its volume limit point ([`trace_volume_legs`] without landing):
+//!    the natural branch deflated (N-) and inflated (N+), the inverted
+//!    branch inflated (I+) and deflated (I-).
+//! 3. **Snaps**: at the limit point of N- the shell jumps, at fixed
+//!    volume, to the inverted branch (the reference-model finding of spec
+//!    section 3); the landing is Newton at the volume just past the limit
+//!    from the I-branch state nearest in volume; if the other branch does
+//!    not reach that volume, the snap is landed by relaxation at fixed
+//!    volume from the limit state. Likewise from the limit of I+ back to N.
+//! 4. **Stationary states** at `p = 0`: the natural and inverted states,
+//!    and every sign change of `p` along the branches, refined by Newton
+//!    under zero prescribed pressure; each classified by its index (the
+//!    number of negative eigenvalues of the tangent under pressure
+//!    control, [`crate::stability`]): 0 = stable, 1 = saddle.
+//! 5. **Landscape** (`landscape`): the natural branch from the natural
+//!    state up to its `p = 0` saddle (volume-controlled equilibria: the
+//!    study's pressure-loaded path), then the pole-controlled path at zero
+//!    pressure from that saddle down to the inverted state (constrained
+//!    minima of `U` at fixed pole displacement; [`SingleShell::pole_problem`]).
+//!    Both pass through the same saddle, so `U(u)` and `dV(u)` are
+//!    continuous and monotone in `u` over the whole travel, with the barrier
+//!    at a genuine stationary point. This is NOT the minimum energy path
+//!    through the lowest saddle (the reference model found that one about
+//!    20 % lower, off the pressure-loaded path); `saddles` lists every
+//!    saddle found.
+//!
+//! Signs: `u_pole` is the FE pole displacement (negative downward) and `dV`
+//! the cavity volume change (negative on deflation) in [`PathRecord`] and
+//! [`LandscapePoint`]; [`ShellAnalysis::landscape_csv`] converts to the
+//! array convention (pole travel toward the inverted state and the volume
+//! the shell expels, both positive).
+
+use serde::{Deserialize, Serialize};
+
+use crate::assembly::State;
+use crate::constraints::RimSupport;
+use crate::continuation::pole::{trace_displacement_controlled, DisplacementControlParams};
+use crate::continuation::snap::{trace_volume_legs, SnapPathParams, VolumePath};
+use crate::error::ShellError;
+use crate::shells::SingleShell;
+use crate::solver::{newton, relax, NewtonParams, RelaxParams};
+use crate::stability::state_stability;
+
+/// Which equilibrium branch a point lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Branch {
+    /// Connected to the as-fabricated state.
+    Natural,
+    /// Connected to the inverted state.
+    Inverted,
+}
+
+/// One point of the published-style inflation/deflation path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PathRecord {
+    /// Order along the experiment: 0 deflation from the natural state, 1
+    /// inflation back, 2 deflation to zero volume change.
+    pub leg: usize,
+    /// Branch.
+    pub branch: Branch,
+    /// Cavity volume change from the as-fabricated cavity (m^3).
+    pub dv_m3: f64,
+    /// Cavity pressure (Pa).
+    pub p_pa: f64,
+    /// Pole displacement (m, FE sign: negative downward).
+    pub u_pole_m: f64,
+    /// Strain energy (J).
+    pub energy_j: f64,
+    /// Stable under volume control (the experiment's loading), when classified.
+    pub stable: Option<bool>,
+    /// The shell arrives here by a snap from the previous point.
+    pub snap: bool,
+}
+
+/// Kind of a stationary state at `p = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StationaryKind {
+    /// Index 0: a stable state.
+    Minimum,
+    /// Index 1: a transition state.
+    Saddle,
+    /// Index 2 or more.
+    HigherSaddle,
+}
+
+/// A stationary state of the unloaded shell.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StationaryState {
+    /// Pole displacement (m).
+    pub u_pole_m: f64,
+    /// Cavity volume change (m^3).
+    pub dv_m3: f64,
+    /// Strain energy (J).
+    pub energy_j: f64,
+    /// Negative eigenvalues of the tangent under pressure control.
+    pub index: usize,
+    /// Zero eigenvalues (within the tolerance of [`crate::stability`]).
+    pub zero: usize,
+    /// Classification from the index.
+    pub kind: StationaryKind,
+    /// Where it was found.
+    pub source: String,
+}
+
+/// One point of an energy landscape (FE signs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LandscapePoint {
+    /// Pole displacement (m).
+    pub u_pole_m: f64,
+    /// Strain energy (J).
+    pub energy_j: f64,
+    /// Cavity volume change (m^3).
+    pub dv_m3: f64,
+    /// Cavity pressure (Pa; zero on the pole-controlled part).
+    pub p_pa: f64,
+}
+
+/// Settings of [`analyse_single`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AnalysisParams {
+    /// Deepest deflation, as a multiple of the inverted state's volume
+    /// change (default 1.25; for a monostable shell, of `-2 V_cavity`).
+    pub deflation_factor: f64,
+    /// Largest inflation, as a multiple of the cavity volume (default 0.3).
+    pub inflation_factor: f64,
+    /// Classify the stability of every path point (default true).
+    pub classify_path: bool,
+    /// Compute the minimum energy path by relaxation from the lowest saddle.
+    pub mep: bool,
+    /// Newton settings.
+    pub newton: NewtonParams,
+}
+
+impl Default for AnalysisParams {
+    fn default() -> Self {
+        Self {
+            deflation_factor: 1.25,
+            inflation_factor: 0.3,
+            classify_path: true,
+            mep: true,
+            newton: NewtonParams::default(),
+        }
+    }
+}
+
+/// Everything [`analyse_single`] finds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShellAnalysis {
+    /// Rim support used.
+    pub support: RimSupport,
+    /// Unknowns of the problem.
+    pub unknowns: usize,
+    /// Elements.
+    pub elements: usize,
+    /// The inflation/deflation path in the order of the experiment.
+    pub path: Vec<PathRecord>,
+    /// Stationary states at `p = 0` (natural first).
+    pub stationary: Vec<StationaryState>,
+    /// Bistable: a stable inverted state exists besides the natural one.
+    pub bistable: bool,
+    /// Stable states' pole displacements (m).
+    pub stable_states_m: Vec<f64>,
+    /// Energy barrier `U_b` (J): lowest saddle found between the states
+    /// minus the natural state's energy; `None` if monostable or no saddle.
+    pub energy_barrier_j: Option<f64>,
+    /// Energy release `U_r = U(inverted) - U(natural)` (J).
+    pub energy_release_j: Option<f64>,
+    /// Inflation limit pressure `p_i,max` (Pa): maximum along the inflated
+    /// inverted branch before it snaps back (natural branch if monostable).
+    pub p_max_pa: Option<f64>,
+    /// Deflation limit pressure `p_d,min` (Pa): minimum along the deflated
+    /// natural branch before it snaps.
+    pub p_min_pa: Option<f64>,
+    /// `U_b / (mu R H T)`.
+    pub barrier_normalised: Option<f64>,
+    /// `U_r / (mu R H T)`.
+    pub release_normalised: Option<f64>,
+    /// The landscape from the natural to the inverted state (module doc).
+    pub landscape: Vec<LandscapePoint>,
+    /// The minimum energy path through the lowest saddle, if computed.
+    pub mep: Vec<LandscapePoint>,
+    /// Converged continuation steps.
+    pub steps: usize,
+    /// Newton iterations (relaxation steps included).
+    pub newton_iterations: usize,
+    /// Observations (a branch that ended early, a fallback used, ...).
+    pub notes: Vec<String>,
+}
+
+impl ShellAnalysis {
+    /// The landscape as CSV in the schema the array model reads
+    /// (`u_pole_m, U_J, dV_m3, p_Pa`; [`landscape`'s table format]), in the
+    /// array convention: `u_pole_m` = downward pole travel from the
+    /// natural state, `dV_m3` = volume expelled from the cavity, `p_Pa` =
+    /// cavity pressure. `meta` lines are written as `# key: value`.
+    ///
+    /// [`landscape`'s table format]: https://docs.rs/landscape
+    pub fn landscape_csv(&self, meta: &[(String, String)]) -> String {
+        let mut s = String::new();
+        for (k, v) in meta {
+            s.push_str(&format!("# {k}: {v}\n"));
+        }
+        s.push_str("u_pole_m,U_J,dV_m3,p_Pa\n");
+        for p in &self.landscape {
+            s.push_str(&format!(
+                "{:.12e},{:.12e},{:.12e},{:.6e}\n",
+                -p.u_pole_m, p.energy_j, -p.dv_m3, p.p_pa
+            ));
+        }
+        s
+    }
+}
+
+fn kind_of(index: usize) -> StationaryKind {
+    match index {
+        0 => StationaryKind::Minimum,
+        1 => StationaryKind::Saddle,
+        _ => StationaryKind::HigherSaddle,
+    }
+}
+
+/// Linear interpolation of two states.
+fn lerp(a: &State, b: &State, t: f64) -> State {
+    let mut s = a.clone();
+    for (x, (ya, yb)) in s
+        .displacement
+        .iter_mut()
+        .zip(a.displacement.iter().zip(&b.displacement))
+    {
+        for k in 0..2 {
+            x[k] = ya[k] + t * (yb[k] - ya[k]);
+        }
+    }
+    for (x, (ya, yb)) in s
+        .element_pressure
+        .iter_mut()
+        .zip(a.element_pressure.iter().zip(&b.element_pressure))
+    {
+        for k in 0..3 {
+            x[k] = ya[k] + t * (yb[k] - ya[k]);
+        }
+    }
+    s.cavity_pressure = a.cavity_pressure + t * (b.cavity_pressure - a.cavity_pressure);
+    s
+}
+
+/// A traced branch in absolute volume changes.
+struct TracedBranch {
+    branch: Branch,
+    path: VolumePath,
+    /// Volume change of the branch's start from the as-fabricated cavity.
+    offset: f64,
+}
+
+impl TracedBranch {
+    fn dv(&self, i: usize) -> f64 {
+        self.offset + self.path.points[i].volume_change
+    }
+    /// Index range up to (and including) the limit point or the end.
+    fn len(&self) -> usize {
+        self.path.limit_point.map_or(self.path.points.len(), |i| i + 1)
+    }
+}
+
+/// Analyses a single shell (module doc). Fails on an invalid set-up or
+/// when the natural branch cannot be started; later failures are noted
+/// and the analysis keeps what it has.
+pub fn analyse_single(
+    shell: &SingleShell,
+    params: &AnalysisParams,
+) -> Result<ShellAnalysis, ShellError> {
+    let problem = &shell.problem;
+    let profile = shell.params.profile;
+    let monitor = |s: &State| shell.pole_displacement(s);
+    let reference = problem.reference_state();
+    let v_ref = problem.cavity_volume(&reference);
+    let h = profile.height;
+    let mut notes = Vec::new();
+    let mut newton_iterations = 0;
+    let pressure_problem = problem.clone().with_pressure_control();
+    let relax_params = RelaxParams {
+        newton: params.newton,
+        ..RelaxParams::default()
+    };
+
+    // 1. inverted state
+    let inverted = match relax(
+        &pressure_problem,
+        &shell.inverted_guess(),
+        0.0,
+        &relax_params,
+        monitor,
+        false,
+    ) {
+        Ok(r) => {
+            newton_iterations += r.solves;
+            let w = monitor(&r.state);
+            if w.abs() < 0.1 * h {
+                notes.push(format!(
+                    "relaxing the mirrored shape returned to the natural state (pole {:.3} mm): \
+                     no inverted state at p = 0",
+                    w * 1e3
+                ));
+                None
+            } else {
+                Some(r.state)
+            }
+        }
+        Err(e) => {
+            notes.push(format!("no inverted state found: {e}"));
+            None
+        }
+    };
+    let dv_inverted = inverted
+        .as_ref()
+        .map(|s| problem.cavity_volume(s) - v_ref);
+
+    // 2. branches
+    let mut snap = SnapPathParams::for_scales(v_ref, h);
+    snap.newton = params.newton;
+    snap.land_snaps = false;
+    let dv_min = match dv_inverted {
+        Some(dv) => params.deflation_factor * dv,
+        None => -2.0 * params.deflation_factor * v_ref,
+    };
+    let dv_max = params.inflation_factor * v_ref;
+    let trace = |start: &State, offset: f64, end: f64, branch: Branch, land: bool| {
+        let mut sp = snap;
+        sp.land_snaps = land;
+        trace_volume_legs(problem, start, &[end - offset], &sp, monitor).map(|path| TracedBranch {
+            branch,
+            path,
+            offset,
+        })
+    };
+    let n_minus = trace(&reference, 0.0, dv_min, Branch::Natural, inverted.is_none())?;
+    let n_plus = trace(&reference, 0.0, dv_max, Branch::Natural, false)?;
+    let (i_plus, i_minus) = match (&inverted, dv_inverted) {
+        (Some(s), Some(dv)) => (
+            Some(trace(s, dv, dv_max, Branch::Inverted, false)?),
+            Some(trace(s, dv, dv_min, Branch::Inverted, false)?),
+        ),
+        _ => (None, None),
+    };
+    for b in [Some(&n_minus), Some(&n_plus), i_plus.as_ref(), i_minus.as_ref()]
+        .into_iter()
+        .flatten()
+    {
+        newton_iterations += b
+            .path
+            .points
+            .iter()
+            .map(|p| p.iterations)
+            .sum::<usize>();
+        if let Some(e) = &b.path.stopped {
+            notes.push(format!("{:?} branch ended early: {e}", b.branch));
+        }
+    }
+
+    // 3. the experiment's path with snaps landed
+    let mut path = Vec::new();
+    let mut path_states: Vec<State> = Vec::new();
+    let push = |path: &mut Vec<PathRecord>,
+                states: &mut Vec<State>,
+                b: &TracedBranch,
+                i: usize,
+                leg: usize,
+                snap: bool| {
+        let p = b.path.points[i];
+        path.push(PathRecord {
+            leg,
+            branch: b.branch,
+            dv_m3: b.dv(i),
+            p_pa: p.pressure,
+            u_pole_m: p.monitor,
+            energy_j: p.energy,
+            stable: None,
+            snap,
+        });
+        states.push(b.path.states[i].clone());
+    };
+    // land at volume dv (absolute) on the branch `onto` (states of both
+    // of its halves), Newton from the nearest state in volume
+    let land = |candidates: &[&TracedBranch], dv: f64| -> Option<(State, f64, f64)> {
+        let mut best: Option<(&State, f64)> = None;
+        for b in candidates {
+            for i in 0..b.len() {
+                let d = (b.dv(i) - dv).abs();
+                if best.is_none_or(|(_, bd)| d < bd) {
+                    best = Some((&b.path.states[i], d));
+                }
+            }
+        }
+        let (start, dist) = best?;
+        if dist > 0.05 * v_ref {
+            return None;
+        }
+        let (s, ev, _) = newton(problem, start, v_ref + dv, &params.newton).ok()?;
+        Some((s, ev.energy, ev.volume - v_ref))
+    };
+    for i in 0..n_minus.len() {
+        push(&mut path, &mut path_states, &n_minus, i, 0, false);
+    }
+    let inverted_halves: Vec<&TracedBranch> = [i_plus.as_ref(), i_minus.as_ref()]
+        .into_iter()
+        .flatten()
+        .collect();
+    let natural_halves = [&n_minus, &n_plus];
+    if let (Some(lim), Some(ip), Some(im)) = (n_minus.path.limit_point, &i_plus, &i_minus) {
+        let dv_land = n_minus.dv(lim) - snap.overshoot;
+        match land(&inverted_halves, dv_land) {
+            Some((s, energy, dv)) => {
+                path.push(PathRecord {
+                    leg: 0,
+                    branch: Branch::Inverted,
+                    dv_m3: dv,
+                    p_pa: s.cavity_pressure,
+                    u_pole_m: monitor(&s),
+                    energy_j: energy,
+                    stable: None,
+                    snap: true,
+                });
+                path_states.push(s);
+            }
+            None => notes.push(format!(
+                "the inverted branch does not reach the snap volume {:.4} ml",
+                dv_land * 1e6
+            )),
+        }
+        // down the inverted branch: I+ points below the landing, then I-
+        let mut down: Vec<usize> = (0..ip.len()).filter(|&i| ip.dv(i) < dv_land).collect();
+        down.reverse();
+        for i in down {
+            push(&mut path, &mut path_states, ip, i, 0, false);
+        }
+        for i in 1..im.len() {
+            push(&mut path, &mut path_states, im, i, 0, false);
+        }
+        // inflate back: I- reversed, I+ to its limit, snap to N
+        for i in (1..im.len()).rev() {
+            push(&mut path, &mut path_states, im, i, 1, false);
+        }
+        for i in 0..ip.len() {
+            push(&mut path, &mut path_states, ip, i, 1, false);
+        }
+        if let Some(lim_i) = ip.path.limit_point {
+            let dv_back = ip.dv(lim_i) + snap.overshoot;
+            match land(&natural_halves, dv_back) {
+                Some((s, energy, dv)) => {
+                    path.push(PathRecord {
+                        leg: 1,
+                        branch: Branch::Natural,
+                        dv_m3: dv,
+                        p_pa: s.cavity_pressure,
+                        u_pole_m: monitor(&s),
+                        energy_j: energy,
+                        stable: None,
+                        snap: true,
+                    });
+                    path_states.push(s);
+                    let mut up: Vec<usize> =
+                        (0..n_minus.len()).filter(|&i| n_minus.dv(i) > dv_back).collect();
+                    up.reverse();
+                    for i in up {
+                        push(&mut path, &mut path_states, &n_minus, i, 1, false);
+                    }
+                }
+                None => notes.push(format!(
+                    "the natural branch does not reach the snap-back volume {:.4} ml",
+                    dv_back * 1e6
+                )),
+            }
+        }
+    } else if n_minus.path.limit_point.is_some() {
+        notes.push("the natural branch has a volume limit point but no inverted branch".into());
+    }
+    if path.last().is_some_and(|r| r.leg >= 1) || inverted.is_none() {
+        for i in 1..n_plus.len() {
+            push(&mut path, &mut path_states, &n_plus, i, 1, false);
+        }
+        for i in (0..n_plus.len().saturating_sub(1)).rev() {
+            push(&mut path, &mut path_states, &n_plus, i, 2, false);
+        }
+    }
+
+    // 4. stationary states
+    let mut stationary = Vec::new();
+    let classify = |s: &State, source: String| -> Result<StationaryState, ShellError> {
+        let v = problem.cavity_volume(s);
+        let st = state_stability(problem, s, v)?;
+        let ev = problem.evaluate(s, v, false)?;
+        Ok(StationaryState {
+            u_pole_m: monitor(s),
+            dv_m3: v - v_ref,
+            energy_j: ev.energy,
+            index: st.free.negative,
+            zero: st.free.zero,
+            kind: kind_of(st.free.negative),
+            source,
+        })
+    };
+    stationary.push(classify(&reference, "as fabricated".into())?);
+    if let Some(s) = &inverted {
+        stationary.push(classify(s, "relaxed from the mirrored shape".into())?);
+    }
+    // (refined state, its index in `stationary`, the bracketing states)
+    let mut saddle_states: Vec<(State, usize, State, State)> = Vec::new();
+    for b in [Some(&n_minus), i_plus.as_ref(), i_minus.as_ref(), Some(&n_plus)]
+        .into_iter()
+        .flatten()
+    {
+        for i in 1..b.len() {
+            let (p0, p1) = (b.path.points[i - 1].pressure, b.path.points[i].pressure);
+            if !(p0 * p1 < 0.0) {
+                continue;
+            }
+            let t = p0 / (p0 - p1);
+            let guess = lerp(&b.path.states[i - 1], &b.path.states[i], t);
+            match newton(&pressure_problem, &guess, 0.0, &params.newton) {
+                Ok((s, _, info)) => {
+                    newton_iterations += info.iterations;
+                    let w = monitor(&s);
+                    let dup = stationary
+                        .iter()
+                        .any(|q: &StationaryState| (q.u_pole_m - w).abs() < 1e-3 * h);
+                    if !dup {
+                        let st = classify(&s, format!("p = 0 on the {:?} branch", b.branch))?;
+                        stationary.push(st);
+                        saddle_states.push((
+                            s,
+                            stationary.len() - 1,
+                            b.path.states[i - 1].clone(),
+                            b.path.states[i].clone(),
+                        ));
+                    }
+                }
+                Err(e) => notes.push(format!(
+                    "refining a p = 0 crossing on the {:?} branch failed: {e}",
+                    b.branch
+                )),
+            }
+        }
+    }
+
+    // 5. bistability, barrier, release
+    let natural = stationary[0].clone();
+    let inverted_state = stationary
+        .get(1)
+        .filter(|s| inverted.is_some() && s.kind == StationaryKind::Minimum)
+        .cloned();
+    let bistable = natural.kind == StationaryKind::Minimum && inverted_state.is_some();
+    if inverted.is_some() && inverted_state.is_none() {
+        notes.push(format!(
+            "the relaxed inverted state has index {} (not a minimum)",
+            stationary.get(1).map_or(0, |s| s.index)
+        ));
+    }
+    let saddle = inverted_state.as_ref().and_then(|inv| {
+        stationary
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| {
+                s.kind == StationaryKind::Saddle
+                    && s.u_pole_m < natural.u_pole_m
+                    && s.u_pole_m > inv.u_pole_m
+            })
+            .min_by(|a, b| a.1.energy_j.total_cmp(&b.1.energy_j))
+            .map(|(i, s)| (i, s.clone()))
+    });
+    let mu_rht = shell.params.shear_modulus * profile.radius * h * profile.thickness;
+    let energy_barrier_j = saddle.as_ref().map(|(_, s)| s.energy_j - natural.energy_j);
+    let energy_release_j = inverted_state.as_ref().map(|s| s.energy_j - natural.energy_j);
+
+    // limit pressures
+    let p_min_pa = n_minus.path.points[..n_minus.len()]
+        .iter()
+        .map(|p| p.pressure)
+        .reduce(f64::min);
+    let p_max_pa = match &i_plus {
+        Some(ip) => ip.path.points[..ip.len()]
+            .iter()
+            .map(|p| p.pressure)
+            .reduce(f64::max),
+        None => n_plus.path.points[..n_plus.len()]
+            .iter()
+            .map(|p| p.pressure)
+            .reduce(f64::max),
+    };
+
+    // 6. landscape: N- up to the saddle, then the pole-controlled path
+    // from the saddle to the inverted state
+    let mut landscape = Vec::new();
+    if let (Some((si, s)), Some(inv_state)) = (saddle.clone(), &inverted_state) {
+        if s.source.contains("Natural") {
+            for i in 0..n_minus.len() {
+                let p = n_minus.path.points[i];
+                if p.monitor <= s.u_pole_m {
+                    break;
+                }
+                landscape.push(LandscapePoint {
+                    u_pole_m: p.monitor,
+                    energy_j: p.energy,
+                    dv_m3: n_minus.dv(i),
+                    p_pa: p.pressure,
+                });
+            }
+        } else {
+            notes.push(
+                "the lowest saddle is not on the natural branch: the landscape starts at it"
+                    .into(),
+            );
+        }
+        landscape.push(LandscapePoint {
+            u_pole_m: s.u_pole_m,
+            energy_j: s.energy_j,
+            dv_m3: s.dv_m3,
+            p_pa: 0.0,
+        });
+        let pole = shell.pole_problem()?;
+        let saddle_state = saddle_states
+            .iter()
+            .find(|(_, k, _, _)| *k == si)
+            .map(|(st, _, _, _)| st.clone());
+        if let Some(ss) = saddle_state {
+            let mut dp = DisplacementControlParams::for_span(inv_state.u_pole_m - s.u_pole_m);
+            dp.newton = params.newton;
+            let mut start = ss;
+            start.cavity_pressure = 0.0;
+            match trace_displacement_controlled(&pole, &start, s.u_pole_m, inv_state.u_pole_m, &dp)
+            {
+                Ok(down) => {
+                    newton_iterations +=
+                        down.points.iter().map(|p| p.newton.iterations).sum::<usize>();
+                    for p in down.points.iter().skip(1) {
+                        landscape.push(LandscapePoint {
+                            u_pole_m: p.displacement,
+                            energy_j: p.energy,
+                            dv_m3: p.volume - v_ref,
+                            p_pa: 0.0,
+                        });
+                    }
+                    if let Some(e) = down.stopped {
+                        notes.push(format!(
+                            "the pole-controlled path from the saddle to the inverted state ended \
+                             early: {e}"
+                        ));
+                    }
+                }
+                Err(e) => notes.push(format!("pole control from the saddle failed: {e}")),
+            }
+        }
+    }
+
+    // 7. minimum energy path: relaxation at p = 0 from the lowest saddle
+    // nudged both ways along the branch it was found on
+    let mut mep = Vec::new();
+    if params.mep {
+        if let Some((si, _)) = &saddle {
+            if let Some((ss, _, a, b)) = saddle_states.iter().find(|(_, k, _, _)| k == si) {
+                let (wa, wb) = (monitor(a), monitor(b));
+                let eta = if (wb - wa).abs() > 0.0 {
+                    0.005 * h / (wb - wa).abs()
+                } else {
+                    0.0
+                };
+                let mut rp = relax_params;
+                rp.max_monitor_step = Some(h / 50.0);
+                let mut halves = Vec::new();
+                for sign in [1.0, -1.0] {
+                    let mut start = ss.clone();
+                    let nudge = lerp(a, b, 1.0);
+                    for (x, (ya, yb)) in start
+                        .displacement
+                        .iter_mut()
+                        .zip(a.displacement.iter().zip(&nudge.displacement))
+                    {
+                        for k in 0..2 {
+                            x[k] += sign * eta * (yb[k] - ya[k]);
+                        }
+                    }
+                    start.cavity_pressure = 0.0;
+                    match relax(&pressure_problem, &start, 0.0, &rp, monitor, false) {
+                        Ok(r) => {
+                            newton_iterations += r.solves;
+                            notes.push(format!(
+                                "MEP half ({sign}): {} steps, {} rejected, ends at pole {:.3} mm",
+                                r.points.len(),
+                                r.rejections,
+                                monitor(&r.state) * 1e3
+                            ));
+                            halves.push(r.points);
+                        }
+                        Err(e) => notes.push(format!("MEP descent failed: {e}")),
+                    }
+                }
+                for half in halves {
+                    for p in half {
+                        mep.push(LandscapePoint {
+                            u_pole_m: p.monitor,
+                            energy_j: p.energy,
+                            dv_m3: p.volume - v_ref,
+                            p_pa: 0.0,
+                        });
+                    }
+                }
+                mep.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
+            }
+        }
+    }
+
+    // stability of the path points under volume control
+    if params.classify_path {
+        for (r, s) in path.iter_mut().zip(&path_states) {
+            let v = v_ref + r.dv_m3;
+            if let Ok(st) = state_stability(problem, s, v) {
+                r.stable = Some(st.stable_controlled());
+            }
+        }
+    }
+
+    let steps = [Some(&n_minus), Some(&n_plus), i_plus.as_ref(), i_minus.as_ref()]
+        .into_iter()
+        .flatten()
+        .map(|b| b.path.points.len())
+        .sum();
+    let stable_states_m = stationary
+        .iter()
+        .filter(|s| s.kind == StationaryKind::Minimum)
+        .map(|s| s.u_pole_m)
+        .collect();
+    Ok(ShellAnalysis {
+        support: shell.params.support,
+        unknowns: problem.unknowns(),
+        elements: problem.mesh.elements.len(),
+        path,
+        stationary,
+        bistable,
+        stable_states_m,
+        energy_barrier_j,
+        energy_release_j,
+        p_max_pa,
+        p_min_pa,
+        barrier_normalised: energy_barrier_j.map(|u| u / mu_rht),
+        release_normalised: energy_release_j.map(|u| u / mu_rht),
+        landscape,
+        mep,
+        steps,
+        newton_iterations,
+        notes,
+    })
+}

@@ -1,0 +1,268 @@
+//! Relaxation to a nearby minimum by pseudo-transient continuation: the
+//! gradient flow `M du/dt = -dL/du` of the displacements (constraints
+//! enforced at every step: incompressibility through the element pressures,
+//! and the control constraint of the [`Problem`]) integrated with implicit
+//! Euler steps, linearised once per step,
+//!
+//! `[[K_uu + M / dt, B^T], [B, 0]] dx = -G`,
+//!
+//! with `M` the lumped volume metric of the nodes ([`Mesh::lumped_volumes`],
+//! so the flow does not depend on the mesh). A step is accepted when it
+//! inverts no element, lowers the exact-penalty merit
+//! `E (- P* V under a prescribed pressure P*) + sum_i nu_i |c_i|` over the
+//! constraint residuals `c_i` with weights `nu_i = 2 |lambda_i|` (twice the
+//! larger multiplier of the two states: the step is a descent direction
+//! of this merit even while a constraint, such as a new volume, is still
+//! being met) and moves the
+//! monitored scalar (for example the pole displacement) by at most
+//! `max_monitor_step`; then `dt` grows by `max_growth`. Otherwise the step
+//! is retried with `dt / 4`. At small `dt` a step is a short move down the
+//! energy; as `dt` grows the steps become Newton steps, which converge
+//! quadratically to the minimum the flow reached (the merit test keeps a
+//! large step from climbing back to a saddle, where `K + M / dt` would be
+//! indefinite).
+//!
+//! Uses:
+//! * landing a snap: at a volume limit point, relax at a volume a little
+//!   past it (volume control) from the limit state;
+//! * stable states: relax at zero cavity pressure ([`Control::Pressure`])
+//!   from a guess;
+//! * the minimum energy path: relax at zero pressure from a saddle nudged
+//!   toward either side, recording every step (the implicit-Euler
+//!   trajectory of the gradient flow, which starts along the unstable mode
+//!   and follows the valley down to the minimum).
+//!
+//! [`Mesh::lumped_volumes`]: crate::mesh::Mesh::lumped_volumes
+//! [`Control::Pressure`]: crate::assembly::Control::Pressure
+
+use serde::{Deserialize, Serialize};
+
+use super::linear::LinearSystemSolver;
+use super::newton::NewtonParams;
+use crate::assembly::{Control, Problem, State};
+use crate::error::ShellError;
+use crate::material::Material;
+
+/// Relaxation settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RelaxParams {
+    /// Tolerance (normalised residual, [`Problem::residual_norm`]) and the
+    /// linear solver; `max_iterations` is unused.
+    pub newton: NewtonParams,
+    /// First pseudo time step as a multiple of the natural time scale
+    /// `mean(M) / mean(diag K)` (default 1e-2: the first steps move
+    /// along the stiffest modes only).
+    pub initial_dt: f64,
+    /// Largest growth of `dt` per step (default 2).
+    pub max_growth: f64,
+    /// Most steps (default 2000).
+    pub max_steps: usize,
+    /// Largest change of the monitored scalar in one step (`None`: no limit).
+    pub max_monitor_step: Option<f64>,
+}
+
+impl Default for RelaxParams {
+    fn default() -> Self {
+        Self {
+            newton: NewtonParams::default(),
+            initial_dt: 1e-2,
+            max_growth: 2.0,
+            max_steps: 2000,
+            max_monitor_step: None,
+        }
+    }
+}
+
+/// One accepted step of a relaxation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RelaxPoint {
+    /// The monitored scalar.
+    pub monitor: f64,
+    /// Elastic energy.
+    pub energy: f64,
+    /// Cavity volume.
+    pub volume: f64,
+    /// The control multiplier (cavity pressure under volume control).
+    pub multiplier: f64,
+    /// Normalised residual norm.
+    pub residual: f64,
+}
+
+/// A finished relaxation.
+#[derive(Debug, Clone)]
+pub struct Relaxation {
+    /// The converged state.
+    pub state: State,
+    /// Every accepted step, the start first.
+    pub points: Vec<RelaxPoint>,
+    /// The states of the points, if recorded.
+    pub states: Vec<State>,
+    /// Linear solves.
+    pub solves: usize,
+    /// Rejected steps.
+    pub rejections: usize,
+}
+
+/// Relaxes `start` for the control value `target` of `problem`.
+/// `monitor` is evaluated on every accepted state; `record` keeps the
+/// states. Fails with [`ShellError::NoConvergence`] when `max_steps` are
+/// used up or `dt` collapses.
+pub fn relax<M: Material>(
+    problem: &Problem<M>,
+    start: &State,
+    target: f64,
+    params: &RelaxParams,
+    monitor: impl Fn(&State) -> f64,
+    record: bool,
+) -> Result<Relaxation, ShellError> {
+    let fail = |reason: String| ShellError::NoConvergence {
+        step: 0,
+        target,
+        reason: format!("relaxation: {reason}"),
+    };
+    let n_free = problem.free_displacements();
+    let lumped = problem.mesh.lumped_volumes();
+    let mut metric = vec![0.0; n_free];
+    for (node, &m) in lumped.iter().enumerate() {
+        for c in 0..2 {
+            if let Some(eq) = problem.equation(node, c) {
+                metric[eq] = m;
+            }
+        }
+    }
+    let mean_m = metric.iter().sum::<f64>() / n_free.max(1) as f64;
+    for m in &mut metric {
+        // the axis nodes carry no volume (r = 0): keep the metric definite
+        *m = m.max(1e-3 * mean_m);
+    }
+    let mut linear = LinearSystemSolver::new(params.newton.linear_solver);
+    let mut state = start.clone();
+    let mut ev = problem.evaluate(&state, target, true)?;
+    let mut norm = problem.residual_norm(&ev.residual);
+    let point = |s: &State, e: &crate::assembly::Evaluation, r: f64| RelaxPoint {
+        monitor: monitor(s),
+        energy: e.energy,
+        volume: e.volume,
+        multiplier: s.cavity_pressure,
+        residual: r,
+    };
+    let mut points = vec![point(&state, &ev, norm)];
+    let mut states = if record { vec![state.clone()] } else { vec![] };
+    // natural time scale mean(M) / mean(diag K_uu)
+    let dt0 = {
+        let k = ev
+            .tangent
+            .as_ref()
+            .ok_or_else(|| fail("tangent missing".into()))?;
+        let mut diag = 0.0;
+        for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
+            if i == j && i < n_free {
+                diag += v;
+            }
+        }
+        let mean_k = (diag / n_free.max(1) as f64).abs().max(f64::MIN_POSITIVE);
+        mean_m / mean_k
+    };
+    let mut dt = params.initial_dt * dt0;
+    let mut solves = 0;
+    let mut steps = 0;
+    let mut rejections = 0;
+    let prescribed_pressure = matches!(problem.control(), Control::Pressure);
+    let n = problem.unknowns();
+    // constraint rows: the element pressures, and the control row unless
+    // the pressure is prescribed (then the row only pins P)
+    let constraint_rows = n_free..if prescribed_pressure { n - 1 } else { n };
+    let multipliers = |s: &State| -> Vec<f64> {
+        let mut v: Vec<f64> = s.element_pressure.iter().flatten().copied().collect();
+        v.push(s.cavity_pressure);
+        v
+    };
+    // exact-penalty merit E (- P* V) + sum_i nu_i |c_i|, nu_i = 2 max |lambda_i|
+    let merit = |e: &crate::assembly::Evaluation, nu: &[f64]| {
+        let base = if prescribed_pressure {
+            e.energy - target * e.volume
+        } else {
+            e.energy
+        };
+        base + constraint_rows
+            .clone()
+            .zip(nu)
+            .map(|(i, w)| w * e.residual[i].abs())
+            .sum::<f64>()
+    };
+    let l = problem.mesh.length_scale();
+    let energy_scale = problem.material.reference_pressure().abs() * l * l * l;
+    while norm > params.newton.tolerance {
+        if steps >= params.max_steps {
+            return Err(fail(format!(
+                "{steps} steps, residual {norm:e} > {:e}",
+                params.newton.tolerance
+            )));
+        }
+        let mut k = ev
+            .tangent
+            .clone()
+            .ok_or_else(|| fail("tangent missing".into()))?;
+        for (i, &m) in metric.iter().enumerate() {
+            k.rows.push(i);
+            k.cols.push(i);
+            k.values.push(m / dt);
+        }
+        let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
+        let dx = linear.solve(&k, &rhs);
+        solves += 1;
+        let trial = dx.ok().map(|dx| problem.update(&state, &dx, 1.0));
+        let accepted = trial.and_then(|t| {
+            let e = problem.evaluate(&t, target, true).ok()?;
+            let r = problem.residual_norm(&e.residual);
+            if !r.is_finite() {
+                return None;
+            }
+            let (la, lb) = (multipliers(&state), multipliers(&t));
+            let nu: Vec<f64> = la
+                .iter()
+                .zip(&lb)
+                .map(|(a, b)| 2.0 * a.abs().max(b.abs()))
+                .collect();
+            if merit(&e, &nu) > merit(&ev, &nu) + 1e-13 * energy_scale {
+                return None;
+            }
+            if let Some(limit) = params.max_monitor_step {
+                let m0 = points.last().map_or(0.0, |p| p.monitor);
+                if (monitor(&t) - m0).abs() > limit {
+                    return None;
+                }
+            }
+            Some((t, e, r))
+        });
+        match accepted {
+            Some((t, e, r)) => {
+                dt *= params.max_growth;
+                state = t;
+                ev = e;
+                norm = r;
+                points.push(point(&state, &ev, norm));
+                if record {
+                    states.push(state.clone());
+                }
+                steps += 1;
+            }
+            None => {
+                rejections += 1;
+                dt *= 0.25;
+                if dt < 1e-12 * dt0 {
+                    return Err(fail(format!(
+                        "pseudo time step collapsed after {steps} steps (residual {norm:e})"
+                    )));
+                }
+            }
+        }
+    }
+    Ok(Relaxation {
+        state,
+        points,
+        states,
+        solves,
+        rejections,
+    })
+}
