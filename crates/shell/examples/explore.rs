@@ -5,7 +5,7 @@ use shell::{analyse_single, AnalysisParams, SingleShell, SingleShellParams};
 fn main() {
     let shell = SingleShell::new(SingleShellParams::default()).unwrap();
     let t = std::time::Instant::now();
-    let params = AnalysisParams { classify_path: std::env::args().any(|a| a == "--classify"), ..Default::default() };
+    let params = AnalysisParams { classify_path: std::env::args().any(|a| a == "--classify"), mep: std::env::var("MEP").is_err(), ..Default::default() };
     let a = analyse_single(&shell, &params).unwrap();
     println!("{:?}", t.elapsed());
     for s in &a.stationary { println!("{s:?}"); }

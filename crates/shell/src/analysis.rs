@@ -44,7 +44,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::assembly::State;
 use crate::constraints::RimSupport;
-use crate::continuation::pole::{trace_displacement_controlled, DisplacementControlParams};
 use crate::continuation::snap::{trace_volume_legs, SnapPathParams, VolumePath};
 use crate::error::ShellError;
 use crate::shells::SingleShell;
@@ -256,6 +255,78 @@ fn lerp(a: &State, b: &State, t: f64) -> State {
     s
 }
 
+/// The unstable mode of a saddle `state` of `problem` (pressure control),
+/// by inverse iteration `K y = M x` on the constraint null space (KKT
+/// solves; `M` the lumped volume metric) from the displacement difference
+/// `b - a`, as a nodal displacement field with unit largest pole-cap
+/// component change measured by `pole`; `None` unless the Rayleigh
+/// quotient comes out negative.
+fn unstable_mode<M: crate::material::Material>(
+    problem: &crate::assembly::Problem<M>,
+    state: &State,
+    a: &State,
+    b: &State,
+    pole: impl Fn(&State) -> f64,
+) -> Option<Vec<[f64; 2]>> {
+    let n = problem.unknowns();
+    let n_free = problem.free_displacements();
+    let nodes = problem.mesh.nodes.len();
+    let lumped = problem.mesh.lumped_volumes();
+    let mut metric = vec![0.0; n_free];
+    let mut x = vec![0.0; n_free];
+    for node in 0..nodes {
+        for c in 0..2 {
+            if let Some(eq) = problem.equation(node, c) {
+                metric[eq] = lumped[node];
+                x[eq] = b.displacement[node][c] - a.displacement[node][c];
+            }
+        }
+    }
+    let mean = metric.iter().sum::<f64>() / n_free.max(1) as f64;
+    metric.iter_mut().for_each(|m| *m = m.max(1e-3 * mean));
+    let ev = problem.evaluate(state, 0.0, true).ok()?;
+    let k = ev.tangent?;
+    let mut solver = crate::solver::LinearSystemSolver::new(Default::default());
+    let mut rayleigh = 0.0;
+    for _ in 0..8 {
+        let mut rhs = vec![0.0; n];
+        for i in 0..n_free {
+            rhs[i] = metric[i] * x[i];
+        }
+        let y = solver.solve(&k, &rhs).ok()?;
+        let ymy: f64 = (0..n_free).map(|i| metric[i] * y[i] * y[i]).sum();
+        let ymx: f64 = (0..n_free).map(|i| metric[i] * y[i] * x[i]).sum();
+        if !(ymy > 0.0) {
+            return None;
+        }
+        rayleigh = ymx / ymy;
+        let norm = ymy.sqrt();
+        x = y[..n_free].iter().map(|v| v / norm).collect();
+    }
+    if !(rayleigh < 0.0) {
+        return None;
+    }
+    let mut mode = vec![[0.0; 2]; nodes];
+    for (node, m) in mode.iter_mut().enumerate() {
+        for c in 0..2 {
+            if let Some(eq) = problem.equation(node, c) {
+                m[c] = x[eq];
+            }
+        }
+    }
+    let mut probe = problem.reference_state();
+    probe.displacement.clone_from(&mode);
+    let dw = pole(&probe);
+    if dw.abs() < f64::MIN_POSITIVE {
+        return None;
+    }
+    mode.iter_mut().for_each(|m| {
+        m[0] /= dw;
+        m[1] /= dw;
+    });
+    Some(mode)
+}
+
 /// A traced branch in absolute volume changes.
 struct TracedBranch {
     branch: Branch,
@@ -330,6 +401,8 @@ pub fn analyse_single(
     // 2. branches
     let mut snap = SnapPathParams::for_scales(v_ref, h);
     snap.newton = params.newton;
+    // a step that needs more is better halved
+    snap.newton.max_iterations = snap.newton.max_iterations.min(12);
     snap.land_snaps = false;
     let dv_min = match dv_inverted {
         Some(dv) => params.deflation_factor * dv,
@@ -599,67 +672,38 @@ pub fn analyse_single(
             .reduce(f64::max),
     };
 
-    // 6. landscape: N- up to the saddle, then the pole-controlled path
-    // from the saddle to the inverted state
+    // 6. the study's landscape: the deflation leg (natural branch to its
+    // volume limit, the snap bridged by a straight line in (u, U, dV), the
+    // inverted branch down to the inverted state)
     let mut landscape = Vec::new();
-    if let (Some((si, s)), Some(inv_state)) = (saddle.clone(), &inverted_state) {
-        if s.source.contains("Natural") {
-            for i in 0..n_minus.len() {
-                let p = n_minus.path.points[i];
-                if p.monitor <= s.u_pole_m {
-                    break;
-                }
-                landscape.push(LandscapePoint {
-                    u_pole_m: p.monitor,
-                    energy_j: p.energy,
-                    dv_m3: n_minus.dv(i),
-                    p_pa: p.pressure,
-                });
+    if let Some(inv) = &inverted_state {
+        for r in path.iter().take_while(|r| r.leg == 0) {
+            if r.u_pole_m < inv.u_pole_m {
+                break;
             }
-        } else {
-            notes.push(
-                "the lowest saddle is not on the natural branch: the landscape starts at it"
-                    .into(),
-            );
-        }
-        landscape.push(LandscapePoint {
-            u_pole_m: s.u_pole_m,
-            energy_j: s.energy_j,
-            dv_m3: s.dv_m3,
-            p_pa: 0.0,
-        });
-        let pole = shell.pole_problem()?;
-        let saddle_state = saddle_states
-            .iter()
-            .find(|(_, k, _, _)| *k == si)
-            .map(|(st, _, _, _)| st.clone());
-        if let Some(ss) = saddle_state {
-            let mut dp = DisplacementControlParams::for_span(inv_state.u_pole_m - s.u_pole_m);
-            dp.newton = params.newton;
-            let mut start = ss;
-            start.cavity_pressure = 0.0;
-            match trace_displacement_controlled(&pole, &start, s.u_pole_m, inv_state.u_pole_m, &dp)
+            if landscape
+                .last()
+                .is_some_and(|l: &LandscapePoint| r.u_pole_m >= l.u_pole_m)
             {
-                Ok(down) => {
-                    newton_iterations +=
-                        down.points.iter().map(|p| p.newton.iterations).sum::<usize>();
-                    for p in down.points.iter().skip(1) {
-                        landscape.push(LandscapePoint {
-                            u_pole_m: p.displacement,
-                            energy_j: p.energy,
-                            dv_m3: p.volume - v_ref,
-                            p_pa: 0.0,
-                        });
-                    }
-                    if let Some(e) = down.stopped {
-                        notes.push(format!(
-                            "the pole-controlled path from the saddle to the inverted state ended \
-                             early: {e}"
-                        ));
-                    }
-                }
-                Err(e) => notes.push(format!("pole control from the saddle failed: {e}")),
+                continue;
             }
+            landscape.push(LandscapePoint {
+                u_pole_m: r.u_pole_m,
+                energy_j: r.energy_j,
+                dv_m3: r.dv_m3,
+                p_pa: r.p_pa,
+            });
+        }
+        if landscape
+            .last()
+            .is_some_and(|l| l.u_pole_m > inv.u_pole_m + 1e-9 * h)
+        {
+            landscape.push(LandscapePoint {
+                u_pole_m: inv.u_pole_m,
+                energy_j: inv.energy_j,
+                dv_m3: inv.dv_m3,
+                p_pa: 0.0,
+            });
         }
     }
 
@@ -669,25 +713,38 @@ pub fn analyse_single(
     if params.mep {
         if let Some((si, _)) = &saddle {
             if let Some((ss, _, a, b)) = saddle_states.iter().find(|(_, k, _, _)| k == si) {
+                let mode = unstable_mode(&pressure_problem, ss, a, b, monitor);
+                if mode.is_none() {
+                    notes.push(
+                        "inverse iteration found no unstable mode at the saddle: nudged along \
+                         the branch instead"
+                            .into(),
+                    );
+                }
                 let (wa, wb) = (monitor(a), monitor(b));
-                let eta = if (wb - wa).abs() > 0.0 {
-                    0.005 * h / (wb - wa).abs()
-                } else {
-                    0.0
-                };
+                let along: Vec<[f64; 2]> = a
+                    .displacement
+                    .iter()
+                    .zip(&b.displacement)
+                    .map(|(ya, yb)| {
+                        let d = wb - wa;
+                        if d.abs() > 0.0 {
+                            [(yb[0] - ya[0]) / d, (yb[1] - ya[1]) / d]
+                        } else {
+                            [0.0; 2]
+                        }
+                    })
+                    .collect();
+                let direction = mode.unwrap_or(along);
                 let mut rp = relax_params;
                 rp.max_monitor_step = Some(h / 50.0);
                 let mut halves = Vec::new();
                 for sign in [1.0, -1.0] {
+                    // nudge the pole by 1 % of H along the mode
                     let mut start = ss.clone();
-                    let nudge = lerp(a, b, 1.0);
-                    for (x, (ya, yb)) in start
-                        .displacement
-                        .iter_mut()
-                        .zip(a.displacement.iter().zip(&nudge.displacement))
-                    {
+                    for (x, d) in start.displacement.iter_mut().zip(&direction) {
                         for k in 0..2 {
-                            x[k] += sign * eta * (yb[k] - ya[k]);
+                            x[k] += sign * 0.01 * h * d[k];
                         }
                     }
                     start.cavity_pressure = 0.0;

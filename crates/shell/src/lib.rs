@@ -28,6 +28,7 @@ pub mod shells;
 pub mod solver;
 pub mod stability;
 pub mod tensor;
+pub mod verification;
 
 pub use analysis::{analyse_single, AnalysisParams, ShellAnalysis};
 pub use assembly::{Problem, State};

@@ -16,7 +16,8 @@
 //! being met) and moves the
 //! monitored scalar (for example the pole displacement) by at most
 //! `max_monitor_step`; then `dt` grows by `max_growth`. Otherwise the step
-//! is retried with `dt / 4`. At small `dt` a step is a short move down the
+//! is retried with `dt` times `shrink` (defaults: growth 1.3, shrink 0.5,
+//! the fewest solves on the fabricated shell's minimum energy path). At small `dt` a step is a short move down the
 //! energy; as `dt` grows the steps become Newton steps, which converge
 //! quadratically to the minimum the flow reached (the merit test keeps a
 //! large step from climbing back to a saddle, where `K + M / dt` would be
@@ -53,8 +54,10 @@ pub struct RelaxParams {
     /// `mean(M) / mean(diag K)` (default 1e-2: the first steps move
     /// along the stiffest modes only).
     pub initial_dt: f64,
-    /// Largest growth of `dt` per step (default 2).
+    /// Growth of `dt` after an accepted step (default 1.3).
     pub max_growth: f64,
+    /// Reduction of `dt` after a rejected step (default 0.5).
+    pub shrink: f64,
     /// Most steps (default 2000).
     pub max_steps: usize,
     /// Largest change of the monitored scalar in one step (`None`: no limit).
@@ -66,7 +69,8 @@ impl Default for RelaxParams {
         Self {
             newton: NewtonParams::default(),
             initial_dt: 1e-2,
-            max_growth: 2.0,
+            max_growth: 1.3,
+            shrink: 0.5,
             max_steps: 2000,
             max_monitor_step: None,
         }
@@ -249,7 +253,7 @@ pub fn relax<M: Material>(
             }
             None => {
                 rejections += 1;
-                dt *= 0.25;
+                dt *= params.shrink;
                 if dt < 1e-12 * dt0 {
                     return Err(fail(format!(
                         "pseudo time step collapsed after {steps} steps (residual {norm:e})"
