@@ -762,6 +762,14 @@ pub fn analyse_single(
                         Err(e) => notes.push(format!("MEP descent failed: {e}")),
                     }
                 }
+                if let Some((_, sst)) = &saddle {
+                    mep.push(LandscapePoint {
+                        u_pole_m: sst.u_pole_m,
+                        energy_j: sst.energy_j,
+                        dv_m3: sst.dv_m3,
+                        p_pa: 0.0,
+                    });
+                }
                 for half in halves {
                     for p in half {
                         mep.push(LandscapePoint {
@@ -775,6 +783,48 @@ pub fn analyse_single(
                 mep.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
             }
         }
+    }
+
+    // both landscapes continue past the two minima along the volume-
+    // controlled branches (inflated natural branch above the natural state,
+    // deflated inverted branch below the inverted state), so that each
+    // minimum is interior to the table the array model reads
+    let beyond_natural: Vec<LandscapePoint> = (1..n_plus.len())
+        .rev()
+        .map(|i| {
+            let p = n_plus.path.points[i];
+            LandscapePoint {
+                u_pole_m: p.monitor,
+                energy_j: p.energy,
+                dv_m3: n_plus.dv(i),
+                p_pa: p.pressure,
+            }
+        })
+        .collect();
+    let beyond_inverted: Vec<LandscapePoint> = i_minus
+        .as_ref()
+        .map(|im| {
+            (1..im.len())
+                .map(|i| {
+                    let p = im.path.points[i];
+                    LandscapePoint {
+                        u_pole_m: p.monitor,
+                        energy_j: p.energy,
+                        dv_m3: im.dv(i),
+                        p_pa: p.pressure,
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    for l in [&mut landscape, &mut mep] {
+        if l.is_empty() {
+            continue;
+        }
+        let mut ext = beyond_natural.clone();
+        ext.append(l);
+        ext.extend(beyond_inverted.iter().copied());
+        *l = ext;
     }
 
     // stability of the path points under volume control

@@ -962,7 +962,9 @@ pub struct VerificationCase {
     pub bound: Bound,
     /// `value` within the bound (false for NaN).
     pub passed: bool,
-    /// Observed mesh-convergence rate, where one applies.
+    /// Observed mesh-convergence rate, where one applies (sphere rows: the
+    /// rate between the two finest meshes of the ratio's convergence study,
+    /// [`convergence_meshes`]).
     pub rate: Option<f64>,
     /// Mesh, samples, the failure's message.
     pub detail: String,
@@ -1052,6 +1054,8 @@ pub fn convergence_meshes(quick: bool) -> Vec<(usize, usize)> {
 fn fd_cases(cases: &mut Vec<VerificationCase>, r: &Result<FdResult, ShellError>, name: &str) {
     let (qg, qh) = if name.starts_with("material") {
         ("stress vs FD of energy", "tangent vs FD of stress")
+    } else if name.starts_with("assembly") {
+        ("residual vs FD of Lagrangian", "tangent vs FD of residual")
     } else {
         ("residual vs FD of energy", "tangent vs FD of residual")
     };

@@ -27,6 +27,12 @@ enum Command {
     Sweep(Box<commands::sweep::SweepArgs>),
     /// Regenerate a figure of the study from simulation records
     Figure(commands::figure::FigureArgs),
+    /// Finite-element analysis of one shell: p-dV path through snap-through, stable states, landscape
+    Shell(Box<commands::shell::ShellArgs>),
+    /// Bistability and energy maps of single shells over a grid of geometries (resumable, parallel)
+    Map(Box<commands::map::MapArgs>),
+    /// Run the verification cases (closed forms, finite differences, convergence rates)
+    Verify(commands::verify::VerifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +42,9 @@ fn main() -> ExitCode {
         Some(Command::Figure(a)) => commands::figure::run(a),
         Some(Command::Theory(a)) => commands::theory::run(*a),
         Some(Command::Sweep(a)) => commands::sweep::run(*a),
+        Some(Command::Shell(a)) => commands::shell::run(*a),
+        Some(Command::Map(a)) => commands::map::run(*a),
+        Some(Command::Verify(a)) => commands::verify::run(a),
         None => {
             use clap::CommandFactory;
             let _ = Cli::command().print_help();

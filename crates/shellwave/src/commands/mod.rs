@@ -1,5 +1,8 @@
 //! One module per subcommand.
 pub mod chain;
 pub mod figure;
+pub mod map;
+pub mod shell;
 pub mod sweep;
 pub mod theory;
+pub mod verify;

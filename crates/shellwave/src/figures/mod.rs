@@ -5,6 +5,7 @@
 //! records behind them (`DIR/records/*.json`).
 
 pub mod chain;
+pub mod shell_maps;
 pub mod theory;
 
 use crate::scenario::ScenarioFile;

@@ -1,0 +1,651 @@
+//! `shellwave shell`: finite-element analysis of one shell (spec section 3).
+//!
+//! `--kind single` (default: the fabricated shell, R = 25.4, H = 15,
+//! T = 2, S = 20 mm, mu = 83 kPa, clamped rim) runs [`shell::analyse_single`]:
+//! the inflation/deflation path through snap-through, the stationary states
+//! at p = 0 with their stability, bistability, U_b, U_r, the limit
+//! pressures, and two landscapes. `--kind sphere` runs the thick sphere
+//! under volume control (verification, spec section 7).
+//!
+//! Files in `--out DIR`: `path.csv` (`dv_m3, p_Pa, u_pole_m, U_J, stable,
+//! leg, branch, snap`), `landscape.csv` (the minimum energy path, in the
+//! array's CSV schema and sign convention, with the command as metadata),
+//! `landscape_loaded.csv` (the study's pressure-loaded path, snap bridged),
+//! `stationary.csv`, `analysis.json` and the plots `p_dv`, `u_pole_dv`,
+//! `energy_u` (PNG + SVG).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use plot::{render, Figure, Series};
+use serde::Serialize;
+use shell::analysis::{LandscapePoint, ShellAnalysis};
+use shell::mesh::shell::ShellMeshParams;
+use shell::profile::ShellProfile;
+use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
+use units::Dimension;
+
+/// Which shell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Kind {
+    /// a single shell (spec 1.1)
+    Single,
+    /// a glued, prestressed double shell (spec 1.2; not available yet)
+    Double,
+    /// a thick sphere under internal volume control (verification, spec 7)
+    Sphere,
+}
+
+/// Rim boundary condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Support {
+    /// both rim faces held between rigid plates (default, as in the experiments)
+    ClampedRim,
+    /// only the outer edge r = R + S clamped
+    OuterEdge,
+}
+
+/// Arguments of `shellwave shell`.
+#[derive(Debug, Args)]
+pub struct ShellArgs {
+    /// shell kind
+    #[arg(long, value_enum, default_value = "single")]
+    pub kind: Kind,
+    /// dome height H of the inner meridian
+    #[arg(long, default_value = "15mm")]
+    pub h: String,
+    /// wall thickness T
+    #[arg(long, default_value = "2mm")]
+    pub t: String,
+    /// base radius R of the dome
+    #[arg(long, default_value = "25.4mm")]
+    pub r: String,
+    /// width S of the flat rim
+    #[arg(long, default_value = "20mm")]
+    pub s: String,
+    /// shear modulus mu of the rubber
+    #[arg(long, default_value = "83kPa")]
+    pub mu: String,
+    /// rim support
+    #[arg(long, value_enum, default_value = "clamped-rim")]
+    pub support: Support,
+    /// elements along the meridian and through the thickness, e.g. 32,4
+    #[arg(long)]
+    pub mesh: Option<String>,
+    /// skip the minimum energy path (faster; no landscape.csv)
+    #[arg(long)]
+    pub no_mep: bool,
+    /// skip the stability classification of every path point
+    #[arg(long)]
+    pub no_classify: bool,
+    /// sphere: inner radius A
+    #[arg(long)]
+    pub inner_radius: Option<String>,
+    /// sphere: outer radius B
+    #[arg(long)]
+    pub outer_radius: Option<String>,
+    /// sphere: largest volume change of the whole cavity
+    #[arg(long)]
+    pub dv_max: Option<String>,
+    /// output folder
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// print one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn length(text: &str, what: &str) -> Result<f64> {
+    let v = units::parse(text, Dimension::Length).with_context(|| format!("--{what}"))?;
+    if !v.is_finite() {
+        bail!("--{what} = {text} is not finite");
+    }
+    Ok(v)
+}
+
+fn pressure(text: &str, what: &str) -> Result<f64> {
+    let v = units::parse(text, Dimension::Pressure).with_context(|| format!("--{what}"))?;
+    if !(v.is_finite() && v > 0.0) {
+        bail!("--{what} = {text} must be a positive pressure");
+    }
+    Ok(v)
+}
+
+/// Parses `N_ALONG,N_THROUGH`.
+pub fn parse_mesh(text: &str) -> Result<ShellMeshParams> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [a, t] = parts.as_slice() else {
+        bail!("--mesh {text:?}: expected N_ALONG,N_THROUGH, e.g. 32,4");
+    };
+    let n_along = a
+        .parse()
+        .with_context(|| format!("--mesh {text:?}: N_ALONG {a:?} is not a count"))?;
+    let n_through = t
+        .parse()
+        .with_context(|| format!("--mesh {text:?}: N_THROUGH {t:?} is not a count"))?;
+    Ok(ShellMeshParams {
+        n_along,
+        n_through,
+        ..ShellMeshParams::default()
+    })
+}
+
+/// JSON summary of a single-shell analysis.
+#[derive(Debug, Serialize)]
+pub struct ShellSummary {
+    /// shell kind
+    pub kind: &'static str,
+    /// rim support used
+    pub support: String,
+    /// R, H, T, S (m) and mu (Pa)
+    pub geometry: ShellProfile,
+    /// shear modulus (Pa)
+    pub mu_pa: f64,
+    /// mesh
+    pub mesh: ShellMeshParams,
+    /// unknowns
+    pub unknowns: usize,
+    /// bistable
+    pub bistable: bool,
+    /// stable states' pole displacements (mm)
+    pub stable_states_mm: Vec<f64>,
+    /// U_b (J)
+    #[serde(rename = "energy_barrier_J")]
+    pub energy_barrier_j: Option<f64>,
+    /// U_r (J)
+    #[serde(rename = "energy_release_J")]
+    pub energy_release_j: Option<f64>,
+    /// U_b / (mu R H T)
+    pub energy_barrier_normalised: Option<f64>,
+    /// U_r / (mu R H T)
+    pub energy_release_normalised: Option<f64>,
+    /// p_i,max (Pa)
+    #[serde(rename = "p_max_Pa")]
+    pub p_max_pa: Option<f64>,
+    /// p_d,min (Pa)
+    #[serde(rename = "p_min_Pa")]
+    pub p_min_pa: Option<f64>,
+    /// stationary states at p = 0
+    pub stationary: Vec<shell::analysis::StationaryState>,
+    /// barrier of the minimum energy path (max U along it minus U natural, J)
+    #[serde(rename = "mep_barrier_J")]
+    pub mep_barrier_j: Option<f64>,
+    /// continuation steps
+    pub steps: usize,
+    /// Newton iterations (and relaxation solves)
+    pub newton_iterations: usize,
+    /// wall time (s)
+    pub wall_s: f64,
+    /// observations of the analysis
+    pub notes: Vec<String>,
+    /// files written
+    pub files: Vec<String>,
+}
+
+fn landscape_meta(args_line: &str, a: &ShellAnalysis, which: &str) -> Vec<(String, String)> {
+    vec![
+        ("source".into(), format!("shellwave FE, {which}")),
+        ("command".into(), args_line.to_string()),
+        ("support".into(), a.support.to_string()),
+        (
+            "convention".into(),
+            "u_pole_m = downward pole travel from the natural state; dV_m3 = volume expelled \
+             from the cavity; p_Pa = cavity pressure (0 on the minimum energy path)"
+                .into(),
+        ),
+    ]
+}
+
+fn write_landscape(
+    path: &Path,
+    a: &ShellAnalysis,
+    points: &[LandscapePoint],
+    meta: Vec<(String, String)>,
+) -> Result<()> {
+    // strictly increasing in the array convention (u = -u_pole)
+    let mut pts: Vec<LandscapePoint> = points.to_vec();
+    pts.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
+    let span = pts
+        .first()
+        .zip(pts.last())
+        .map_or(0.0, |(f, l)| (f.u_pole_m - l.u_pole_m).abs());
+    let mut kept: Vec<LandscapePoint> = Vec::with_capacity(pts.len());
+    for p in pts {
+        if kept
+            .last()
+            .is_none_or(|l| l.u_pole_m - p.u_pole_m > 1e-6 * span)
+        {
+            kept.push(p);
+        }
+    }
+    let copy = ShellAnalysis {
+        landscape: kept,
+        ..a.clone()
+    };
+    std::fs::write(path, copy.landscape_csv(&meta))
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn write_path_csv(path: &Path, a: &ShellAnalysis) -> Result<()> {
+    let mut w = csv::Writer::from_path(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record([
+        "dv_m3", "p_Pa", "u_pole_m", "U_J", "stable", "leg", "branch", "snap",
+    ])?;
+    for r in &a.path {
+        w.write_record([
+            format!("{:.9e}", r.dv_m3),
+            format!("{:.6e}", r.p_pa),
+            format!("{:.9e}", r.u_pole_m),
+            format!("{:.9e}", r.energy_j),
+            r.stable.map_or(String::new(), |s| s.to_string()),
+            r.leg.to_string(),
+            format!("{:?}", r.branch).to_lowercase(),
+            r.snap.to_string(),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn write_stationary(path: &Path, a: &ShellAnalysis) -> Result<()> {
+    let mut w = csv::Writer::from_path(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record(["u_pole_m", "dv_m3", "U_J", "index", "kind", "source"])?;
+    for s in &a.stationary {
+        w.write_record([
+            format!("{:.9e}", s.u_pole_m),
+            format!("{:.9e}", s.dv_m3),
+            format!("{:.9e}", s.energy_j),
+            s.index.to_string(),
+            format!("{:?}", s.kind).to_lowercase(),
+            s.source.clone(),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn plots(dir: &Path, a: &ShellAnalysis, files: &mut Vec<String>) -> Result<()> {
+    let caption = format!("{}", a.support);
+    // p-dV and u-dV by leg
+    let mut pv = Figure::new("Pressure-volume path", "dV (ml)", "p (Pa)").caption(&caption);
+    let mut uv = Figure::new("Pole displacement", "dV (ml)", "u_pole (mm)").caption(&caption);
+    let names = ["deflation", "inflation", "back to dV = 0"];
+    for leg in 0..3 {
+        let rows: Vec<_> = a.path.iter().filter(|r| r.leg == leg).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let dv: Vec<f64> = rows.iter().map(|r| r.dv_m3 * 1e6).collect();
+        let p: Vec<f64> = rows.iter().map(|r| r.p_pa).collect();
+        let u: Vec<f64> = rows.iter().map(|r| r.u_pole_m * 1e3).collect();
+        pv.push(Series::line(names[leg], dv.clone(), p).color(leg));
+        uv.push(Series::line(names[leg], dv, u).color(leg));
+    }
+    let pv = pv.hline(0.0, "p = 0");
+    let mut eu = Figure::new("Energy landscape", "u_pole (mm)", "U (mJ)").caption(&caption);
+    if !a.mep.is_empty() {
+        eu.push(Series::line(
+            "minimum energy path",
+            a.mep.iter().map(|p| p.u_pole_m * 1e3).collect::<Vec<_>>(),
+            a.mep.iter().map(|p| p.energy_j * 1e3).collect::<Vec<_>>(),
+        ));
+    }
+    if !a.landscape.is_empty() {
+        eu.push(
+            Series::line(
+                "pressure-loaded path (snap bridged)",
+                a.landscape.iter().map(|p| p.u_pole_m * 1e3).collect::<Vec<_>>(),
+                a.landscape.iter().map(|p| p.energy_j * 1e3).collect::<Vec<_>>(),
+            )
+            .dashed()
+            .color(1),
+        );
+    }
+    let st = &a.stationary;
+    if !st.is_empty() {
+        eu.push(Series::markers(
+            "stationary states (p = 0)",
+            st.iter().map(|s| s.u_pole_m * 1e3).collect::<Vec<_>>(),
+            st.iter().map(|s| s.energy_j * 1e3).collect::<Vec<_>>(),
+        ));
+    }
+    for (fig, stem) in [(pv, "p_dv"), (uv, "u_pole_dv"), (eu, "energy_u")] {
+        for f in render(&fig, &dir.join(stem))? {
+            files.push(f.display().to_string());
+        }
+    }
+    Ok(())
+}
+
+fn run_single(args: &ShellArgs) -> Result<()> {
+    let profile = ShellProfile::new(
+        length(&args.r, "r")?,
+        length(&args.h, "h")?,
+        length(&args.t, "t")?,
+        length(&args.s, "s")?,
+    )
+    .context("invalid shell geometry")?;
+    let mu = pressure(&args.mu, "mu")?;
+    let mesh = match &args.mesh {
+        Some(m) => parse_mesh(m)?,
+        None => ShellMeshParams::default(),
+    };
+    let support = match args.support {
+        Support::ClampedRim => RimSupport::ClampedRim,
+        Support::OuterEdge => RimSupport::OuterEdgeClamped,
+    };
+    let shell = SingleShell::new(SingleShellParams {
+        profile,
+        shear_modulus: mu,
+        mesh,
+        support,
+    })
+    .context("cannot set up the shell")?;
+    if !args.json {
+        eprintln!(
+            "single shell R = {:.2} mm, H = {:.2} mm, T = {:.2} mm, S = {:.2} mm, mu = {:.1} kPa; \
+             mesh {}x{} ({} unknowns); {}",
+            profile.radius * 1e3,
+            profile.height * 1e3,
+            profile.thickness * 1e3,
+            profile.rim * 1e3,
+            mu * 1e-3,
+            mesh.n_along,
+            mesh.n_through,
+            shell.problem.unknowns(),
+            support
+        );
+    }
+    let t0 = Instant::now();
+    let a = analyse_single(
+        &shell,
+        &AnalysisParams {
+            mep: !args.no_mep,
+            classify_path: !args.no_classify,
+            ..AnalysisParams::default()
+        },
+    )
+    .context("the shell analysis failed")?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let natural_u = a.stationary.first().map_or(0.0, |s| s.energy_j);
+    let mep_barrier_j = a
+        .mep
+        .iter()
+        .map(|p| p.energy_j)
+        .reduce(f64::max)
+        .map(|m| m - natural_u);
+    let mut files = Vec::new();
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        let line = std::env::args().collect::<Vec<_>>().join(" ");
+        write_path_csv(&dir.join("path.csv"), &a)?;
+        files.push(dir.join("path.csv").display().to_string());
+        write_stationary(&dir.join("stationary.csv"), &a)?;
+        files.push(dir.join("stationary.csv").display().to_string());
+        if !a.mep.is_empty() {
+            write_landscape(
+                &dir.join("landscape.csv"),
+                &a,
+                &a.mep,
+                landscape_meta(&line, &a, "minimum energy path"),
+            )?;
+            files.push(dir.join("landscape.csv").display().to_string());
+        }
+        if !a.landscape.is_empty() {
+            write_landscape(
+                &dir.join("landscape_loaded.csv"),
+                &a,
+                &a.landscape,
+                landscape_meta(&line, &a, "pressure-loaded path, snap bridged by a straight line"),
+            )?;
+            files.push(dir.join("landscape_loaded.csv").display().to_string());
+        }
+        plots(dir, &a, &mut files)?;
+        crate::output::write_json(&a, &dir.join("analysis.json"))?;
+        files.push(dir.join("analysis.json").display().to_string());
+    }
+    let summary = ShellSummary {
+        kind: "single",
+        support: a.support.to_string(),
+        geometry: profile,
+        mu_pa: mu,
+        mesh,
+        unknowns: a.unknowns,
+        bistable: a.bistable,
+        stable_states_mm: a.stable_states_m.iter().map(|u| u * 1e3).collect(),
+        energy_barrier_j: a.energy_barrier_j,
+        energy_release_j: a.energy_release_j,
+        energy_barrier_normalised: a.barrier_normalised,
+        energy_release_normalised: a.release_normalised,
+        p_max_pa: a.p_max_pa,
+        p_min_pa: a.p_min_pa,
+        stationary: a.stationary.clone(),
+        mep_barrier_j,
+        steps: a.steps,
+        newton_iterations: a.newton_iterations,
+        wall_s,
+        notes: a.notes.clone(),
+        files,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        let mj = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{:.4} mJ", v * 1e3));
+        let pa = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.1} Pa"));
+        println!("bistable: {}", a.bistable);
+        println!(
+            "stable states (pole, mm): {:?}",
+            summary
+                .stable_states_mm
+                .iter()
+                .map(|u| (u * 1000.0).round() / 1000.0)
+                .collect::<Vec<_>>()
+        );
+        for s in &a.stationary {
+            println!(
+                "  p = 0 state: u_pole = {:8.3} mm, dV = {:8.3} ml, U = {:8.4} mJ, index {} ({:?}; {})",
+                s.u_pole_m * 1e3,
+                s.dv_m3 * 1e6,
+                s.energy_j * 1e3,
+                s.index,
+                s.kind,
+                s.source
+            );
+        }
+        println!(
+            "U_b = {} (U_b/(mu R H T) = {}), U_r = {} (U_r/(mu R H T) = {})",
+            mj(a.energy_barrier_j),
+            a.barrier_normalised.map_or("-".into(), |v| format!("{v:.4}")),
+            mj(a.energy_release_j),
+            a.release_normalised.map_or("-".into(), |v| format!("{v:.4}")),
+        );
+        println!(
+            "limit pressures: p_i,max = {}, p_d,min = {}; MEP barrier {}",
+            pa(a.p_max_pa),
+            pa(a.p_min_pa),
+            mj(mep_barrier_j)
+        );
+        println!(
+            "{} steps, {} Newton iterations, {:.2} s",
+            a.steps, a.newton_iterations, wall_s
+        );
+        for n in &a.notes {
+            println!("note: {n}");
+        }
+        for f in &summary.files {
+            println!("wrote {f}");
+        }
+    }
+    Ok(())
+}
+
+/// One point of the sphere path.
+#[derive(Debug, Serialize)]
+struct SpherePoint {
+    dv_m3: f64,
+    #[serde(rename = "p_Pa")]
+    p_pa: f64,
+    p_exact_pa: f64,
+    u_pole_m: f64,
+    #[serde(rename = "U_J")]
+    u_j: f64,
+}
+
+fn run_sphere(args: &ShellArgs) -> Result<()> {
+    use shell::mesh::sphere::spherical_shell_quarter;
+    use shell::reference::ThickSphere;
+    let (Some(a), Some(b), Some(dv)) = (&args.inner_radius, &args.outer_radius, &args.dv_max)
+    else {
+        bail!("--kind sphere needs --inner-radius, --outer-radius and --dv-max");
+    };
+    let (a, b) = (length(a, "inner-radius")?, length(b, "outer-radius")?);
+    if !(a > 0.0 && b > a) {
+        bail!("the sphere needs 0 < inner radius < outer radius (got {a} m, {b} m)");
+    }
+    let dv_max = units::parse(dv, Dimension::Volume).context("--dv-max")?;
+    if !(dv_max.is_finite() && dv_max > 0.0) {
+        bail!("--dv-max must be a positive volume");
+    }
+    let mu = pressure(&args.mu, "mu")?;
+    let (n_r, n_a) = match &args.mesh {
+        Some(m) => {
+            let p = parse_mesh(m)?;
+            (p.n_through, p.n_along)
+        }
+        None => (4, 8),
+    };
+    let t0 = Instant::now();
+    let mesh = spherical_shell_quarter(a, b, n_r, n_a)?;
+    let problem = shell::Problem::new(
+        mesh,
+        shell::NeoHookean::new(mu),
+        &[("axis", 0), ("symmetry", 1)],
+        "inner",
+    )?;
+    let steps = 40;
+    // the quarter model's cavity is half the sphere's
+    let dvs: Vec<f64> = (1..=steps)
+        .map(|k| 0.5 * dv_max * k as f64 / steps as f64)
+        .collect();
+    let pole_nodes: Vec<usize> = problem
+        .mesh
+        .node_set("inner")
+        .iter()
+        .copied()
+        .filter(|&n| problem.mesh.nodes[n][0] == 0.0)
+        .collect();
+    let mut poles = Vec::new();
+    let (path, _) = shell::continuation::volume::solve_volume_controlled_observed(
+        &problem,
+        &dvs,
+        &shell::VolumeControlParams::default(),
+        |s| poles.push(pole_nodes.first().map_or(0.0, |&n| s.displacement[n][1])),
+    )
+    .context("the sphere path failed")?;
+    let exact = ThickSphere {
+        inner: a,
+        outer: b,
+        shear_modulus: mu,
+    };
+    let mut pts = vec![SpherePoint {
+        dv_m3: 0.0,
+        p_pa: 0.0,
+        p_exact_pa: 0.0,
+        u_pole_m: 0.0,
+        u_j: 0.0,
+    }];
+    for (p, u) in path.iter().zip(&poles) {
+        let dv_full = 2.0 * p.volume_change;
+        pts.push(SpherePoint {
+            dv_m3: dv_full,
+            p_pa: p.pressure,
+            p_exact_pa: exact.pressure(exact.inner_radius(dv_full)),
+            u_pole_m: *u,
+            u_j: 2.0 * p.energy,
+        });
+    }
+    let max_err = pts
+        .iter()
+        .skip(1)
+        .map(|p| ((p.p_pa - p.p_exact_pa) / p.p_exact_pa).abs())
+        .fold(0.0_f64, f64::max);
+    let mut files = Vec::new();
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)?;
+        let f = dir.join("path.csv");
+        let mut w = csv::Writer::from_path(&f)?;
+        w.write_record(["dv_m3", "p_Pa", "p_exact_Pa", "u_pole_m", "U_J", "stable"])?;
+        for p in &pts {
+            w.write_record([
+                format!("{:.9e}", p.dv_m3),
+                format!("{:.6e}", p.p_pa),
+                format!("{:.6e}", p.p_exact_pa),
+                format!("{:.9e}", p.u_pole_m),
+                format!("{:.9e}", p.u_j),
+                String::new(),
+            ])?;
+        }
+        w.flush()?;
+        files.push(f.display().to_string());
+        let fig = Figure::new("Thick sphere, volume control", "dV (m^3)", "p (Pa)")
+            .series(Series::line(
+                "FE",
+                pts.iter().map(|p| p.dv_m3).collect::<Vec<_>>(),
+                pts.iter().map(|p| p.p_pa).collect::<Vec<_>>(),
+            ))
+            .series(
+                Series::line(
+                    "closed form",
+                    pts.iter().map(|p| p.dv_m3).collect::<Vec<_>>(),
+                    pts.iter().map(|p| p.p_exact_pa).collect::<Vec<_>>(),
+                )
+                .dashed()
+                .color(1),
+            );
+        for f in render(&fig, &dir.join("p_dv"))? {
+            files.push(f.display().to_string());
+        }
+    }
+    let out = serde_json::json!({
+        "kind": "sphere",
+        "inner_radius_m": a,
+        "outer_radius_m": b,
+        "mu_Pa": mu,
+        "mesh": [n_r, n_a],
+        "max_relative_pressure_error": max_err,
+        "p_max_Pa": pts.iter().map(|p| p.p_pa).fold(f64::NEG_INFINITY, f64::max),
+        "steps": path.len(),
+        "newton_iterations": path.iter().map(|p| p.newton.iterations).sum::<usize>(),
+        "wall_s": t0.elapsed().as_secs_f64(),
+        "files": files,
+    });
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "thick sphere A = {a} m, B = {b} m: {} steps, largest relative pressure error {max_err:.2e}",
+            path.len()
+        );
+        for f in &files {
+            println!("wrote {f}");
+        }
+    }
+    Ok(())
+}
+
+/// Runs the command.
+pub fn run(args: ShellArgs) -> Result<()> {
+    match args.kind {
+        Kind::Single => run_single(&args),
+        Kind::Sphere => run_sphere(&args),
+        Kind::Double => bail!(
+            "--kind double is not available yet: the double shell is the next FE issue \
+             (single shells and the sphere are)"
+        ),
+    }
+}
