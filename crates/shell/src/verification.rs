@@ -306,11 +306,7 @@ pub fn sphere_case(
         peak_pressure_fe: p_fe,
         peak_error: (p_fe - p_peak).abs() / p_peak,
         newton_iterations: curve.iter().map(|c| c.newton_iterations).sum(),
-        max_newton_iterations: curve
-            .iter()
-            .map(|c| c.newton_iterations)
-            .max()
-            .unwrap_or(0),
+        max_newton_iterations: curve.iter().map(|c| c.newton_iterations).max().unwrap_or(0),
         wall_s: t0.elapsed().as_secs_f64(),
         curve,
     })
@@ -478,7 +474,11 @@ fn fd_element_geometry(r0: f64, rng: &mut Rng) -> [[f64; 2]; 9] {
 pub fn element_fd_check(touching_axis: bool) -> Result<FdResult, ShellError> {
     let m = NeoHookean::new(1.3);
     let h = 1e-6;
-    let mut rng = Rng(if touching_axis { 0x5eed_0003 } else { 0x5eed_0002 });
+    let mut rng = Rng(if touching_axis {
+        0x5eed_0003
+    } else {
+        0x5eed_0002
+    });
     let r0 = if touching_axis { 0.0 } else { 0.7 };
     let (mut eg, mut eh) = (0.0_f64, 0.0_f64);
     let samples = 3;
@@ -529,7 +529,10 @@ pub fn element_fd_check(touching_axis: bool) -> Result<FdResult, ShellError> {
                 if touching_axis && (d / 2) % 3 == 0 && d % 2 == 0 {
                     continue;
                 }
-                k_up.add(out.k_up[d][q], (ep.residual_u[d] - em.residual_u[d]) / (2.0 * h));
+                k_up.add(
+                    out.k_up[d][q],
+                    (ep.residual_u[d] - em.residual_u[d]) / (2.0 * h),
+                );
             }
         }
         eg = nan_max(eg, nan_max(g_u.relative(), g_p.relative()));
@@ -622,7 +625,9 @@ pub struct PatchTestResult {
 pub fn patch_test() -> Result<PatchTestResult, ShellError> {
     let mu = 1.0;
     let lambda = 1.2;
-    let pressure = 0.4 * mu; // any uniform pressure is in equilibrium
+    // any uniform pressure is in equilibrium
+    let pressure = 0.4 * mu;
+
     // 3x3 vertex grid, interior vertex and edge vertices moved along the edges
     let mut v = [[[0.0; 2]; 3]; 3];
     for (j, row) in v.iter_mut().enumerate() {
@@ -635,6 +640,7 @@ pub fn patch_test() -> Result<PatchTestResult, ShellError> {
     v[2][1][0] = 0.55; // top edge
     v[1][0][1] = 0.6; // axis edge (R = 0)
     v[1][2][1] = 0.38; // outer edge
+
     // 5x5 nodes: bilinear interpolation of the vertices inside each element
     let mut nodes = [[[0.0; 2]; 5]; 5];
     for ej in 0..2 {
@@ -747,14 +753,12 @@ pub fn newton_quadratic_check() -> Result<NewtonCheckResult, ShellError> {
     let mut params = VolumeControlParams::default();
     params.newton.tolerance = 1e-14;
     params.newton.max_iterations = 40;
-    let (path, _) =
-        solve_volume_controlled(&problem, &[0.5 * sphere.volume_change(1.5)], &params).or_else(
-            |_| {
-                // round-off may keep the last iterate just above 1e-14
-                params.newton.tolerance = 1e-13;
-                solve_volume_controlled(&problem, &[0.5 * sphere.volume_change(1.5)], &params)
-            },
-        )?;
+    let (path, _) = solve_volume_controlled(&problem, &[0.5 * sphere.volume_change(1.5)], &params)
+        .or_else(|_| {
+            // round-off may keep the last iterate just above 1e-14
+            params.newton.tolerance = 1e-13;
+            solve_volume_controlled(&problem, &[0.5 * sphere.volume_change(1.5)], &params)
+        })?;
     let info = path
         .first()
         .map(|p| p.newton.clone())
@@ -771,7 +775,11 @@ pub fn newton_quadratic_check() -> Result<NewtonCheckResult, ShellError> {
     for k in 0..e.len().saturating_sub(1) {
         if e[k] < 1e-2 && e[k + 1] > NEWTON_FLOOR && full(k) {
             let c = e[k + 1] / (e[k] * e[k]);
-            constant = if constant.is_nan() { c } else { constant.max(c) };
+            constant = if constant.is_nan() {
+                c
+            } else {
+                constant.max(c)
+            };
         }
     }
     Ok(NewtonCheckResult {
@@ -1155,7 +1163,8 @@ pub fn run_report(quick: bool) -> VerificationReport {
                 if few {
                     for case in [&mut before, &mut after] {
                         case.passed = false;
-                        case.detail.push_str("; fewer than 3 points on a side of the peak");
+                        case.detail
+                            .push_str("; fewer than 3 points on a side of the peak");
                     }
                 }
                 cases.push(before);
@@ -1423,7 +1432,10 @@ mod tests {
         assert!((path[20].dv_m3 - dv).abs() < 1e-9 * dv);
         assert!((path[20].inner_stretch - 2.0).abs() < 1e-9);
         for pt in &path[1..] {
-            assert!((pt.p_pa - pt.p_exact_pa).abs() < 2e-3 * pt.p_exact_pa, "{pt:?}");
+            assert!(
+                (pt.p_pa - pt.p_exact_pa).abs() < 2e-3 * pt.p_exact_pa,
+                "{pt:?}"
+            );
             let u = (pt.inner_stretch - 1.0) * a;
             assert!((pt.u_pole_m - u).abs() < 2e-3 * u, "{pt:?}");
             assert!(pt.u_j > 0.0 && pt.stable);
@@ -1441,7 +1453,11 @@ mod tests {
             .windows(2)
             .map(|s| 0.5 * (s[0].p_pa + s[1].p_pa) * (s[1].dv_m3 - s[0].dv_m3))
             .sum();
-        assert!((w - path[20].u_j).abs() < 1e-2 * w, "{w} vs {}", path[20].u_j);
+        assert!(
+            (w - path[20].u_j).abs() < 1e-2 * w,
+            "{w} vs {}",
+            path[20].u_j
+        );
         assert!(sphere_path(a, b, mu, dv, 0).is_err());
         assert!(sphere_path(b, a, mu, dv, 4).is_err());
         assert!(sphere_path(a, b, -1.0, dv, 4).is_err());

@@ -271,3 +271,53 @@ fn sweep_appends_and_resumes() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot sweep 'colour'"));
 }
+
+/// `shellwave shell` refuses bad geometry, material and meshes with a
+/// message naming the problem (no FE run starts).
+#[test]
+fn shell_bad_input_is_refused_clearly() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["shell", "--t", "-2mm"], "T = -0.002 must be positive"),
+        (&["shell", "--t", "0mm"], "T = 0 must be positive"),
+        (&["shell", "--h", "0mm"], "H = 0 must be positive"),
+        (&["shell", "--s", "-1mm"], "S = -0.001 must be non-negative"),
+        (&["shell", "--mu", "0kPa"], "--mu"),
+        (&["shell", "--mu", "NaN kPa"], "mu"),
+        (&["shell", "--mesh", "4,1"], "too coarse"),
+        (&["shell", "--mesh", "32"], "N_ALONG,N_THROUGH"),
+        (&["shell", "--h", "20mm", "--t", "6mm"], "self-intersects"),
+        (&["shell", "--kind", "double"], "not available yet"),
+        (&["shell", "--kind", "sphere"], "--inner-radius"),
+        (
+            &["shell", "--kind", "sphere", "--inner-radius", "2mm", "--outer-radius", "1mm", "--dv-max", "1ml"],
+            "inner radius < outer radius",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = shellwave(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(
+            err.to_lowercase().contains(&needle.to_lowercase()),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+}
+
+/// The thick sphere through the CLI: path.csv with the schema columns and
+/// pressures within 0.5 % of the closed form.
+#[test]
+fn shell_sphere_runs_and_matches_the_closed_form() {
+    let dir = tmp("sphere");
+    let out = shellwave(&[
+        "shell", "--kind", "sphere", "--inner-radius", "10mm", "--outer-radius", "15mm",
+        "--mu", "83kPa", "--dv-max", "20ml", "--out", dir.to_str().unwrap(), "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let err = v["max_relative_pressure_error"].as_f64().unwrap();
+    assert!(err < 5e-3, "sphere error {err}");
+    let csv = std::fs::read_to_string(dir.join("path.csv")).unwrap();
+    assert!(csv.starts_with("dv_m3,p_Pa,p_exact_Pa,u_pole_m,U_J,stable"));
+}

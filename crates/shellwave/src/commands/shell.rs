@@ -54,19 +54,19 @@ pub struct ShellArgs {
     #[arg(long, value_enum, default_value = "single")]
     pub kind: Kind,
     /// dome height H of the inner meridian
-    #[arg(long, default_value = "15mm")]
+    #[arg(long, default_value = "15mm", allow_hyphen_values = true)]
     pub h: String,
     /// wall thickness T
-    #[arg(long, default_value = "2mm")]
+    #[arg(long, default_value = "2mm", allow_hyphen_values = true)]
     pub t: String,
     /// base radius R of the dome
-    #[arg(long, default_value = "25.4mm")]
+    #[arg(long, default_value = "25.4mm", allow_hyphen_values = true)]
     pub r: String,
     /// width S of the flat rim
-    #[arg(long, default_value = "20mm")]
+    #[arg(long, default_value = "20mm", allow_hyphen_values = true)]
     pub s: String,
     /// shear modulus mu of the rubber
-    #[arg(long, default_value = "83kPa")]
+    #[arg(long, default_value = "83kPa", allow_hyphen_values = true)]
     pub mu: String,
     /// rim support
     #[arg(long, value_enum, default_value = "clamped-rim")]
@@ -169,7 +169,8 @@ pub struct ShellSummary {
     pub p_min_pa: Option<f64>,
     /// stationary states at p = 0
     pub stationary: Vec<shell::analysis::StationaryState>,
-    /// barrier of the minimum energy path (max U along it minus U natural, J)
+    /// barrier of the minimum energy path (max U along it between the two
+    /// minima minus U natural, J)
     #[serde(rename = "mep_barrier_J")]
     pub mep_barrier_j: Option<f64>,
     /// continuation steps
@@ -372,9 +373,11 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     .context("the shell analysis failed")?;
     let wall_s = t0.elapsed().as_secs_f64();
     let natural_u = a.stationary.first().map_or(0.0, |s| s.energy_j);
+    let inverted_u = a.stationary.get(1).map_or(f64::NEG_INFINITY, |s| s.u_pole_m);
     let mep_barrier_j = a
         .mep
         .iter()
+        .filter(|p| p.u_pole_m <= 0.0 && p.u_pole_m >= inverted_u)
         .map(|p| p.energy_j)
         .reduce(f64::max)
         .map(|m| m - natural_u);
