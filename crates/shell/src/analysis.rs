@@ -296,14 +296,14 @@ fn unstable_mode<M: crate::material::Material>(
         let y = solver.solve(&k, &rhs).ok()?;
         let ymy: f64 = (0..n_free).map(|i| metric[i] * y[i] * y[i]).sum();
         let ymx: f64 = (0..n_free).map(|i| metric[i] * y[i] * x[i]).sum();
-        if !(ymy > 0.0) {
+        if ymy.is_nan() || ymy <= 0.0 {
             return None;
         }
         rayleigh = ymx / ymy;
         let norm = ymy.sqrt();
         x = y[..n_free].iter().map(|v| v / norm).collect();
     }
-    if !(rayleigh < 0.0) {
+    if rayleigh.is_nan() || rayleigh >= 0.0 {
         return None;
     }
     let mut mode = vec![[0.0; 2]; nodes];
@@ -341,7 +341,9 @@ impl TracedBranch {
     }
     /// Index range up to (and including) the limit point or the end.
     fn len(&self) -> usize {
-        self.path.limit_point.map_or(self.path.points.len(), |i| i + 1)
+        self.path
+            .limit_point
+            .map_or(self.path.points.len(), |i| i + 1)
     }
 }
 
@@ -394,9 +396,7 @@ pub fn analyse_single(
             None
         }
     };
-    let dv_inverted = inverted
-        .as_ref()
-        .map(|s| problem.cavity_volume(s) - v_ref);
+    let dv_inverted = inverted.as_ref().map(|s| problem.cavity_volume(s) - v_ref);
 
     // 2. branches
     let mut snap = SnapPathParams::for_scales(v_ref, h);
@@ -427,16 +427,16 @@ pub fn analyse_single(
         ),
         _ => (None, None),
     };
-    for b in [Some(&n_minus), Some(&n_plus), i_plus.as_ref(), i_minus.as_ref()]
-        .into_iter()
-        .flatten()
+    for b in [
+        Some(&n_minus),
+        Some(&n_plus),
+        i_plus.as_ref(),
+        i_minus.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
     {
-        newton_iterations += b
-            .path
-            .points
-            .iter()
-            .map(|p| p.iterations)
-            .sum::<usize>();
+        newton_iterations += b.path.points.iter().map(|p| p.iterations).sum::<usize>();
         if let Some(e) = &b.path.stopped {
             notes.push(format!("{:?} branch ended early: {e}", b.branch));
         }
@@ -543,8 +543,9 @@ pub fn analyse_single(
                         snap: true,
                     });
                     path_states.push(s);
-                    let mut up: Vec<usize> =
-                        (0..n_minus.len()).filter(|&i| n_minus.dv(i) > dv_back).collect();
+                    let mut up: Vec<usize> = (0..n_minus.len())
+                        .filter(|&i| n_minus.dv(i) > dv_back)
+                        .collect();
                     up.reverse();
                     for i in up {
                         push(&mut path, &mut path_states, &n_minus, i, 1, false);
@@ -590,13 +591,18 @@ pub fn analyse_single(
     }
     // (refined state, its index in `stationary`, the bracketing states)
     let mut saddle_states: Vec<(State, usize, State, State)> = Vec::new();
-    for b in [Some(&n_minus), i_plus.as_ref(), i_minus.as_ref(), Some(&n_plus)]
-        .into_iter()
-        .flatten()
+    for b in [
+        Some(&n_minus),
+        i_plus.as_ref(),
+        i_minus.as_ref(),
+        Some(&n_plus),
+    ]
+    .into_iter()
+    .flatten()
     {
         for i in 1..b.len() {
             let (p0, p1) = (b.path.points[i - 1].pressure, b.path.points[i].pressure);
-            if !(p0 * p1 < 0.0) {
+            if (p0 * p1).is_nan() || p0 * p1 >= 0.0 {
                 continue;
             }
             let t = p0 / (p0 - p1);
@@ -654,7 +660,9 @@ pub fn analyse_single(
     });
     let mu_rht = shell.params.shear_modulus * profile.radius * h * profile.thickness;
     let energy_barrier_j = saddle.as_ref().map(|(_, s)| s.energy_j - natural.energy_j);
-    let energy_release_j = inverted_state.as_ref().map(|s| s.energy_j - natural.energy_j);
+    let energy_release_j = inverted_state
+        .as_ref()
+        .map(|s| s.energy_j - natural.energy_j);
 
     // limit pressures
     let p_min_pa = n_minus.path.points[..n_minus.len()]
@@ -837,11 +845,16 @@ pub fn analyse_single(
         }
     }
 
-    let steps = [Some(&n_minus), Some(&n_plus), i_plus.as_ref(), i_minus.as_ref()]
-        .into_iter()
-        .flatten()
-        .map(|b| b.path.points.len())
-        .sum();
+    let steps = [
+        Some(&n_minus),
+        Some(&n_plus),
+        i_plus.as_ref(),
+        i_minus.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    .map(|b| b.path.points.len())
+    .sum();
     let stable_states_m = stationary
         .iter()
         .filter(|s| s.kind == StationaryKind::Minimum)

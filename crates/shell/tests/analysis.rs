@@ -37,7 +37,11 @@ fn fabricated_shell_is_bistable_with_consistent_path_and_mep() {
         .filter(|s| s.kind == StationaryKind::Minimum)
         .collect();
     assert_eq!(minima.len(), 2);
-    assert!(minima[1].u_pole_m < -0.025, "inverted pole {}", minima[1].u_pole_m);
+    assert!(
+        minima[1].u_pole_m < -0.025,
+        "inverted pole {}",
+        minima[1].u_pole_m
+    );
     let saddles: Vec<_> = a
         .stationary
         .iter()
@@ -49,7 +53,10 @@ fn fabricated_shell_is_bistable_with_consistent_path_and_mep() {
     println!("U_b = {ub:e} J, U_r = {ur:e} J, saddles {:?}", saddles);
     assert!(ub > ur && ur > 0.0);
     // the lowest saddle is the barrier
-    let lowest = saddles.iter().map(|s| s.energy_j).fold(f64::INFINITY, f64::min);
+    let lowest = saddles
+        .iter()
+        .map(|s| s.energy_j)
+        .fold(f64::INFINITY, f64::min);
     assert!((lowest - ub).abs() < 1e-12 * ub.abs().max(1.0));
 
     // work identity along the deflation leg on the natural branch (before
@@ -65,7 +72,10 @@ fn fabricated_shell_is_bistable_with_consistent_path_and_mep() {
         work += 0.5 * (w[0].p_pa + w[1].p_pa) * (w[1].dv_m3 - w[0].dv_m3);
         worst = worst.max((work - w[1].energy_j).abs());
     }
-    println!("work identity: worst |int p dV - U| = {worst:e} J ({:.3e} of U_b)", worst / ub);
+    println!(
+        "work identity: worst |int p dV - U| = {worst:e} J ({:.3e} of U_b)",
+        worst / ub
+    );
     assert!(worst <= 5e-3 * ub);
     // the same on the inverted branch's inflation (relative to its start)
     let inv: Vec<_> = a
@@ -104,13 +114,22 @@ fn fabricated_shell_is_bistable_with_consistent_path_and_mep() {
         .filter(|p| between(p.u_pole_m))
         .map(|p| p.energy_j)
         .fold(f64::NEG_INFINITY, f64::max);
-    assert!((top - ub).abs() <= 1e-6 * ub, "MEP max {top:e} vs U_b {ub:e}");
+    assert!(
+        (top - ub).abs() <= 1e-6 * ub,
+        "MEP max {top:e} vs U_b {ub:e}"
+    );
     for w in mep.windows(2) {
         assert!(w[1].u_pole_m <= w[0].u_pole_m, "MEP not ordered in u");
     }
     let u_lo = mep.iter().map(|p| p.u_pole_m).fold(f64::INFINITY, f64::min);
-    let u_hi = mep.iter().map(|p| p.u_pole_m).fold(f64::NEG_INFINITY, f64::max);
-    assert!(u_hi > 0.0 && u_lo < minima[1].u_pole_m, "MEP covers both minima");
+    let u_hi = mep
+        .iter()
+        .map(|p| p.u_pole_m)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        u_hi > 0.0 && u_lo < minima[1].u_pole_m,
+        "MEP covers both minima"
+    );
     // the landscapes are continuous: no gap larger than H / 10 in u
     for l in [&a.mep, &a.landscape] {
         for w in l.windows(2) {
@@ -132,9 +151,21 @@ fn snap_landed_by_relaxation_matches_the_inverted_branch() {
     let n = trace_volume_legs(p, &p.reference_state(), &[-2.0 * v0], &sp, monitor).unwrap();
     let lim = n.limit_point.expect("a volume limit point on deflation");
     let dv_lim = n.points[lim].volume_change;
-    println!("limit at dV = {:.4} ml, pole {:.3} mm", dv_lim * 1e6, n.points[lim].monitor * 1e3);
+    println!(
+        "limit at dV = {:.4} ml, pole {:.3} mm",
+        dv_lim * 1e6,
+        n.points[lim].monitor * 1e3
+    );
     let target = v0 + dv_lim - 5e-8;
-    let relaxed = relax(p, &n.states[lim], target, &RelaxParams::default(), monitor, false).unwrap();
+    let relaxed = relax(
+        p,
+        &n.states[lim],
+        target,
+        &RelaxParams::default(),
+        monitor,
+        false,
+    )
+    .unwrap();
     let w_relax = monitor(&relaxed.state);
     // the analysis' landing: Newton at the same volume from the inverted branch
     let a = analyse_single(
@@ -153,7 +184,10 @@ fn snap_landed_by_relaxation_matches_the_inverted_branch() {
         relaxed.points.len(),
         landed.u_pole_m * 1e3
     );
-    assert!(w_relax < -0.02, "relaxation did not reach the inverted branch");
+    assert!(
+        w_relax < -0.02,
+        "relaxation did not reach the inverted branch"
+    );
     // volumes differ by the overshoot choice; poles agree to 2 % of H
     assert!((w_relax - landed.u_pole_m).abs() < 0.02 * 0.015);
 }

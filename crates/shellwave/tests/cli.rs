@@ -289,7 +289,17 @@ fn shell_bad_input_is_refused_clearly() {
         (&["shell", "--kind", "double"], "not available yet"),
         (&["shell", "--kind", "sphere"], "--inner-radius"),
         (
-            &["shell", "--kind", "sphere", "--inner-radius", "2mm", "--outer-radius", "1mm", "--dv-max", "1ml"],
+            &[
+                "shell",
+                "--kind",
+                "sphere",
+                "--inner-radius",
+                "2mm",
+                "--outer-radius",
+                "1mm",
+                "--dv-max",
+                "1ml",
+            ],
             "inner radius < outer radius",
         ),
     ];
@@ -311,10 +321,26 @@ fn shell_bad_input_is_refused_clearly() {
 fn shell_sphere_runs_and_matches_the_closed_form() {
     let dir = tmp("sphere");
     let out = shellwave(&[
-        "shell", "--kind", "sphere", "--inner-radius", "10mm", "--outer-radius", "15mm",
-        "--mu", "83kPa", "--dv-max", "20ml", "--out", dir.to_str().unwrap(), "--json",
+        "shell",
+        "--kind",
+        "sphere",
+        "--inner-radius",
+        "10mm",
+        "--outer-radius",
+        "15mm",
+        "--mu",
+        "83kPa",
+        "--dv-max",
+        "20ml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let err = v["max_relative_pressure_error"].as_f64().unwrap();
     assert!(err < 5e-3, "sphere error {err}");

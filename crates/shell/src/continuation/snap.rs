@@ -21,7 +21,9 @@ use super::volume::extrapolate;
 use crate::assembly::{Control, Problem, State};
 use crate::error::ShellError;
 use crate::material::Material;
-use crate::solver::{newton_with, relax, LinearSystemSolver, NewtonParams, RelaxParams, RelaxPoint};
+use crate::solver::{
+    newton_with, relax, LinearSystemSolver, NewtonParams, RelaxParams, RelaxPoint,
+};
 
 /// Settings of [`trace_volume_legs`] (volumes in m^3 of the modelled cavity).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -200,7 +202,14 @@ pub fn trace_volume_legs<M: Material>(
             };
             let m_last = points[n - 1].monitor;
             let target = v0 + dv_next;
-            let accept = |r: Result<(State, crate::assembly::Evaluation, crate::solver::NewtonInfo), ShellError>| {
+            let accept = |r: Result<
+                (
+                    State,
+                    crate::assembly::Evaluation,
+                    crate::solver::NewtonInfo,
+                ),
+                ShellError,
+            >| {
                 r.ok()
                     .filter(|(s, _, _)| (monitor(s) - m_last).abs() <= p.max_monitor_step)
             };
@@ -238,8 +247,14 @@ pub fn trace_volume_legs<M: Material>(
                     // a volume limit point: land the snap past it
                     let dv_land = dv + dir * p.overshoot;
                     let from = states.len() - 1;
-                    match relax(problem, &states[from], v0 + dv_land, &p.relax, &monitor, false)
-                    {
+                    match relax(
+                        problem,
+                        &states[from],
+                        v0 + dv_land,
+                        &p.relax,
+                        &monitor,
+                        false,
+                    ) {
                         Ok(r) => {
                             let Some(last_pt) = r.points.last().copied() else {
                                 break 'legs;

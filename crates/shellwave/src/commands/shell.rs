@@ -230,8 +230,8 @@ fn write_landscape(
 }
 
 fn write_path_csv(path: &Path, a: &ShellAnalysis) -> Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record([
         "dv_m3", "p_Pa", "u_pole_m", "U_J", "stable", "leg", "branch", "snap",
     ])?;
@@ -252,8 +252,8 @@ fn write_path_csv(path: &Path, a: &ShellAnalysis) -> Result<()> {
 }
 
 fn write_stationary(path: &Path, a: &ShellAnalysis) -> Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record(["u_pole_m", "dv_m3", "U_J", "index", "kind", "source"])?;
     for s in &a.stationary {
         w.write_record([
@@ -275,7 +275,7 @@ fn plots(dir: &Path, a: &ShellAnalysis, files: &mut Vec<String>) -> Result<()> {
     let mut pv = Figure::new("Pressure-volume path", "dV (ml)", "p (Pa)").caption(&caption);
     let mut uv = Figure::new("Pole displacement", "dV (ml)", "u_pole (mm)").caption(&caption);
     let names = ["deflation", "inflation", "back to dV = 0"];
-    for leg in 0..3 {
+    for (leg, name) in names.iter().enumerate() {
         let rows: Vec<_> = a.path.iter().filter(|r| r.leg == leg).collect();
         if rows.is_empty() {
             continue;
@@ -283,8 +283,8 @@ fn plots(dir: &Path, a: &ShellAnalysis, files: &mut Vec<String>) -> Result<()> {
         let dv: Vec<f64> = rows.iter().map(|r| r.dv_m3 * 1e6).collect();
         let p: Vec<f64> = rows.iter().map(|r| r.p_pa).collect();
         let u: Vec<f64> = rows.iter().map(|r| r.u_pole_m * 1e3).collect();
-        pv.push(Series::line(names[leg], dv.clone(), p).color(leg));
-        uv.push(Series::line(names[leg], dv, u).color(leg));
+        pv.push(Series::line(*name, dv.clone(), p).color(leg));
+        uv.push(Series::line(*name, dv, u).color(leg));
     }
     let pv = pv.hline(0.0, "p = 0");
     let mut eu = Figure::new("Energy landscape", "u_pole (mm)", "U (mJ)").caption(&caption);
@@ -299,8 +299,14 @@ fn plots(dir: &Path, a: &ShellAnalysis, files: &mut Vec<String>) -> Result<()> {
         eu.push(
             Series::line(
                 "pressure-loaded path (snap bridged)",
-                a.landscape.iter().map(|p| p.u_pole_m * 1e3).collect::<Vec<_>>(),
-                a.landscape.iter().map(|p| p.energy_j * 1e3).collect::<Vec<_>>(),
+                a.landscape
+                    .iter()
+                    .map(|p| p.u_pole_m * 1e3)
+                    .collect::<Vec<_>>(),
+                a.landscape
+                    .iter()
+                    .map(|p| p.energy_j * 1e3)
+                    .collect::<Vec<_>>(),
             )
             .dashed()
             .color(1),
@@ -373,7 +379,10 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     .context("the shell analysis failed")?;
     let wall_s = t0.elapsed().as_secs_f64();
     let natural_u = a.stationary.first().map_or(0.0, |s| s.energy_j);
-    let inverted_u = a.stationary.get(1).map_or(f64::NEG_INFINITY, |s| s.u_pole_m);
+    let inverted_u = a
+        .stationary
+        .get(1)
+        .map_or(f64::NEG_INFINITY, |s| s.u_pole_m);
     let mep_barrier_j = a
         .mep
         .iter()
@@ -383,8 +392,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         .map(|m| m - natural_u);
     let mut files = Vec::new();
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         let line = std::env::args().collect::<Vec<_>>().join(" ");
         write_path_csv(&dir.join("path.csv"), &a)?;
         files.push(dir.join("path.csv").display().to_string());
@@ -404,7 +412,11 @@ fn run_single(args: &ShellArgs) -> Result<()> {
                 &dir.join("landscape_loaded.csv"),
                 &a,
                 &a.landscape,
-                landscape_meta(&line, &a, "pressure-loaded path, snap bridged by a straight line"),
+                landscape_meta(
+                    &line,
+                    &a,
+                    "pressure-loaded path, snap bridged by a straight line",
+                ),
             )?;
             files.push(dir.join("landscape_loaded.csv").display().to_string());
         }
@@ -463,9 +475,11 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         println!(
             "U_b = {} (U_b/(mu R H T) = {}), U_r = {} (U_r/(mu R H T) = {})",
             mj(a.energy_barrier_j),
-            a.barrier_normalised.map_or("-".into(), |v| format!("{v:.4}")),
+            a.barrier_normalised
+                .map_or("-".into(), |v| format!("{v:.4}")),
             mj(a.energy_release_j),
-            a.release_normalised.map_or("-".into(), |v| format!("{v:.4}")),
+            a.release_normalised
+                .map_or("-".into(), |v| format!("{v:.4}")),
         );
         println!(
             "limit pressures: p_i,max = {}, p_d,min = {}; MEP barrier {}",
