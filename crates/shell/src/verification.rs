@@ -1427,6 +1427,12 @@ mod tests {
         let (a, b, mu) = (0.01, 0.015, 83e3);
         let dv = 4.0 / 3.0 * std::f64::consts::PI * (8.0 - 1.0) * a * a * a;
         let path = sphere_path(a, b, mu, dv, 20).unwrap();
+        for pt in &path {
+            println!(
+                "dV {:.4e} m^3  p {:.2} Pa (exact {:.2})  u_pole {:.4e} m  U {:.4e} J  stable {} / {}",
+                pt.dv_m3, pt.p_pa, pt.p_exact_pa, pt.u_pole_m, pt.u_j, pt.stable, pt.stable_pressure_control
+            );
+        }
         assert_eq!(path.len(), 21);
         assert_eq!(path[0].p_pa, 0.0);
         assert!((path[20].dv_m3 - dv).abs() < 1e-9 * dv);

@@ -21,7 +21,13 @@ fn number(v: &serde_json::Value, key: &str) -> f64 {
 fn quick_verification_passes_as_one_json_object() {
     let dir = std::env::temp_dir().join(format!("shellwave-verify-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let out = shellwave(&["verify", "--quick", "--json", "--out", dir.to_str().unwrap()]);
+    let out = shellwave(&[
+        "verify",
+        "--quick",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -72,7 +78,11 @@ fn quick_verification_passes_as_one_json_object() {
     assert_eq!(spheres.len(), 3);
     for s in spheres {
         assert!(number(s, "points_before_peak") >= 3.0 && number(s, "points_after_peak") >= 3.0);
-        for key in ["max_error_before_peak", "max_error_after_peak", "peak_error"] {
+        for key in [
+            "max_error_before_peak",
+            "max_error_after_peak",
+            "peak_error",
+        ] {
             assert!(number(s, key) < 5e-3, "{key} in {s}");
         }
         assert!(number(s, "max_newton_iterations") <= 4.0);

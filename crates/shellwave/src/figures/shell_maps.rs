@@ -185,6 +185,9 @@ pub fn draw_maps(
     Ok(files)
 }
 
+/// Selects the records of one category.
+type Pick = fn(&MapRecord) -> bool;
+
 /// The categorical map: one marker colour per outcome, and the
 /// self-intersection limit.
 fn bistability(records: &[MapRecord], axes: MapAxes, grid: &Grid<'_>, note: &str) -> Figure {
@@ -195,7 +198,7 @@ fn bistability(records: &[MapRecord], axes: MapAxes, grid: &Grid<'_>, note: &str
         .x_range(x0, x1)
         .y_range(y0, y1)
         .legend(Legend::Best);
-    let cats: [(&str, usize, fn(&MapRecord) -> bool); 4] = [
+    let cats: [(&str, usize, Pick); 4] = [
         ("bistable", 0, MapRecord::is_bistable),
         ("monostable", 1, MapRecord::monostable),
         ("self-intersecting geometry", 6, |r| {
