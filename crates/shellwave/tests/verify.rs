@@ -87,7 +87,7 @@ fn quick_verification_passes_as_one_json_object() {
         }
         assert!(number(s, "max_newton_iterations") <= 4.0);
     }
-    // the published reference numbers of crates/shell/tests/sphere.rs:
+    // the closed-form peaks printed by crates/shell/tests/sphere.rs:
     // p_max/mu = 0.11801, 0.49352, 0.81642 at a/A = 1.4264, 1.6034, 1.8281
     for (s, (p, a)) in spheres
         .iter()
@@ -132,4 +132,31 @@ fn quick_verification_prints_the_table() {
     assert!(stdout.contains("sphere B/A = 2"));
     assert!(!stdout.contains("FAIL"));
     assert!(stdout.contains("0 failed"));
+}
+
+#[test]
+fn a_failed_case_shows_in_the_table() {
+    use shell::verification::{Bound, VerificationCase};
+    let case = |value: f64, passed: bool| VerificationCase {
+        name: "sphere B/A = 2".into(),
+        quantity: "rel. peak pressure error".into(),
+        value,
+        tolerance: 5e-3,
+        bound: Bound::AtMost,
+        passed,
+        rate: Some(4.0),
+        detail: String::new(),
+    };
+    let t = shellwave::commands::verify::table(&[case(1e-4, true), case(f64::NAN, false)]);
+    let lines: Vec<&str> = t.lines().collect();
+    assert_eq!(lines.len(), 4, "{t}");
+    assert!(
+        lines[2].ends_with("pass") && lines[2].contains("1.00e-4") && lines[2].contains("4.00")
+    );
+    assert!(
+        lines[3].ends_with("FAIL") && lines[3].contains(" - "),
+        "{t}"
+    );
+    // columns aligned: every row as long as the header rule
+    assert!(lines[2].len() == lines[3].len());
 }
