@@ -169,6 +169,9 @@ pub struct ShellAnalysis {
     pub stationary: Vec<StationaryState>,
     /// Bistable: a stable inverted state exists besides the natural one.
     pub bistable: bool,
+    /// How the search for the inverted state ended (`failed`: the
+    /// classification is undetermined, `bistable` is then false).
+    pub inverted_search: InvertedSearch,
     /// Stable states' pole displacements (m).
     pub stable_states_m: Vec<f64>,
     /// Energy barrier `U_b` (J): lowest saddle found between the states
@@ -196,6 +199,8 @@ pub struct ShellAnalysis {
     pub newton_iterations: usize,
     /// Observations (a branch that ended early, a fallback used, ...).
     pub notes: Vec<String>,
+    /// Wall time of each phase (label, s).
+    pub timings: Vec<(String, f64)>,
 }
 
 impl ShellAnalysis {
@@ -327,6 +332,103 @@ fn unstable_mode<M: crate::material::Material>(
     Some(mode)
 }
 
+/// Outcome of the search for the inverted state.
+enum BranchSearch {
+    /// An equilibrium at `p = 0` on the inverted branch.
+    Found(State),
+    /// The branch reaches a volume limit point before `p = 0`.
+    Folds { dv: f64, p: f64 },
+    /// The branch ends at the natural state.
+    BackToNatural,
+}
+
+/// The inverted state from the mirrored shape by way of its branch: relax
+/// at the mirrored shape's volume (volume control), then follow the branch
+/// by volume control toward `p = 0` (inflate under suction, deflate under
+/// overpressure) and refine the sign change of `p` by Newton at zero
+/// pressure.
+fn inverted_by_branch(
+    shell: &SingleShell,
+    guess: &State,
+    relax_params: &RelaxParams,
+    params: &AnalysisParams,
+    newton_iterations: &mut usize,
+) -> Result<BranchSearch, ShellError> {
+    let problem = &shell.problem;
+    let monitor = |s: &State| shell.pole_displacement(s);
+    let h = shell.params.profile.height;
+    let v_ref = problem.cavity_volume(&problem.reference_state());
+    let v_guess = problem.cavity_volume(guess);
+    // Newton at zero pressure straight from the mirrored shape (it does not
+    // need a descent path), then relaxation at the mirrored volume
+    let pp = problem.clone().with_pressure_control();
+    let mut np = params.newton;
+    np.max_iterations = 40;
+    np.stagnation_check = false;
+    if let Ok((s, _, info)) = newton(&pp, guess, 0.0, &np) {
+        *newton_iterations += info.iterations;
+        if monitor(&s).abs() >= 0.1 * h {
+            return Ok(BranchSearch::Found(s));
+        }
+    }
+    let start = relax(problem, guess, v_guess, relax_params, monitor, false)?;
+    *newton_iterations += start.solves;
+    if monitor(&start.state).abs() < 0.1 * h {
+        return Ok(BranchSearch::BackToNatural);
+    }
+    let p0 = start.state.cavity_pressure;
+    // p rises with the volume on a branch stable under pressure control
+    let toward = if p0 < 0.0 {
+        v_ref - v_guess
+    } else {
+        -2.0 * v_ref
+    };
+    let mut sp = SnapPathParams::for_scales(v_ref, h);
+    sp.newton = params.newton;
+    sp.newton.max_iterations = sp.newton.max_iterations.min(12);
+    sp.land_snaps = false;
+    let path = trace_volume_legs(problem, &start.state, &[toward], &sp, monitor)?;
+    *newton_iterations += path.points.iter().map(|p| p.iterations).sum::<usize>();
+    for i in 1..path.points.len() {
+        let (a, b) = (path.points[i - 1].pressure, path.points[i].pressure);
+        if a * b <= 0.0 && a != b {
+            let t = a / (a - b);
+            let g = lerp(&path.states[i - 1], &path.states[i], t);
+            let pp = problem.clone().with_pressure_control();
+            let (s, _, info) = newton(&pp, &g, 0.0, &params.newton)?;
+            *newton_iterations += info.iterations;
+            if monitor(&s).abs() < 0.1 * h {
+                return Ok(BranchSearch::BackToNatural);
+            }
+            return Ok(BranchSearch::Found(s));
+        }
+        if monitor(&path.states[i]).abs() < 0.1 * h {
+            return Ok(BranchSearch::BackToNatural);
+        }
+    }
+    let last = path.points.len() - 1;
+    Ok(BranchSearch::Folds {
+        dv: problem.cavity_volume(&path.states[last]) - v_ref,
+        p: path.points[last].pressure,
+    })
+}
+
+/// How the inverted state was looked for, and what came of it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InvertedSearch {
+    /// Not attempted.
+    NotTried,
+    /// Found (relaxation at p = 0, or along the inverted branch).
+    Found,
+    /// The mirrored shape relaxed back to the natural state.
+    ReturnedToNatural,
+    /// The inverted branch folds before reaching p = 0.
+    BranchFolds,
+    /// The search failed: bistability undetermined.
+    Failed,
+}
+
 /// A traced branch in absolute volume changes.
 struct TracedBranch {
     branch: Branch,
@@ -368,10 +470,18 @@ pub fn analyse_single(
         ..RelaxParams::default()
     };
 
+    let mut clock = std::time::Instant::now();
+    let mut timings: Vec<(String, f64)> = Vec::new();
+    let mut lap = |label: &str, timings: &mut Vec<(String, f64)>| {
+        timings.push((label.to_string(), clock.elapsed().as_secs_f64()));
+        clock = std::time::Instant::now();
+    };
     // 1. inverted state
+    let guess = shell.inverted_guess();
+    let inverted_verdict;
     let inverted = match relax(
         &pressure_problem,
-        &shell.inverted_guess(),
+        &guess,
         0.0,
         &relax_params,
         monitor,
@@ -382,22 +492,60 @@ pub fn analyse_single(
             let w = monitor(&r.state);
             if w.abs() < 0.1 * h {
                 notes.push(format!(
-                    "relaxing the mirrored shape returned to the natural state (pole {:.3} mm): \
-                     no inverted state at p = 0",
+                    "relaxing the mirrored shape at p = 0 returned to the natural state (pole \
+                     {:.3} mm): no inverted state at p = 0",
                     w * 1e3
                 ));
+                inverted_verdict = InvertedSearch::ReturnedToNatural;
                 None
             } else {
+                inverted_verdict = InvertedSearch::Found;
                 Some(r.state)
             }
         }
         Err(e) => {
-            notes.push(format!("no inverted state found: {e}"));
-            None
+            // the free relaxation can stall on large distortions; at fixed
+            // volume the mirrored shape relaxes onto the inverted branch,
+            // which is then followed by volume control toward p = 0
+            notes.push(format!(
+                "relaxing the mirrored shape at p = 0 failed ({e}); following the inverted \
+                 branch from the mirrored shape at fixed volume instead"
+            ));
+            match inverted_by_branch(shell, &guess, &relax_params, params, &mut newton_iterations) {
+                Ok(BranchSearch::Found(s)) => {
+                    inverted_verdict = InvertedSearch::Found;
+                    Some(s)
+                }
+                Ok(BranchSearch::Folds { dv, p }) => {
+                    notes.push(format!(
+                        "the inverted branch folds at dV = {:.4} ml (p = {:.1} Pa) before it \
+                         reaches p = 0: no inverted state at p = 0",
+                        dv * 1e6,
+                        p
+                    ));
+                    inverted_verdict = InvertedSearch::BranchFolds;
+                    None
+                }
+                Ok(BranchSearch::BackToNatural) => {
+                    notes.push(
+                        "the inverted branch leads back to the natural state: no inverted \
+                         state at p = 0"
+                            .into(),
+                    );
+                    inverted_verdict = InvertedSearch::ReturnedToNatural;
+                    None
+                }
+                Err(e) => {
+                    notes.push(format!("no inverted state found: {e}"));
+                    inverted_verdict = InvertedSearch::Failed;
+                    None
+                }
+            }
         }
     };
     let dv_inverted = inverted.as_ref().map(|s| problem.cavity_volume(s) - v_ref);
 
+    lap("inverted state", &mut timings);
     // 2. branches
     let mut snap = SnapPathParams::for_scales(v_ref, h);
     snap.newton = params.newton;
@@ -442,6 +590,7 @@ pub fn analyse_single(
         }
     }
 
+    lap("branches", &mut timings);
     // 3. the experiment's path with snaps landed
     let mut path = Vec::new();
     let mut path_states: Vec<State> = Vec::new();
@@ -569,6 +718,7 @@ pub fn analyse_single(
         }
     }
 
+    lap("snaps", &mut timings);
     // 4. stationary states
     let mut stationary = Vec::new();
     let classify = |s: &State, source: String| -> Result<StationaryState, ShellError> {
@@ -633,6 +783,7 @@ pub fn analyse_single(
         }
     }
 
+    lap("stationary states", &mut timings);
     // 5. bistability, barrier, release
     let natural = stationary[0].clone();
     let inverted_state = stationary
@@ -715,6 +866,7 @@ pub fn analyse_single(
         }
     }
 
+    lap("landscape", &mut timings);
     // 7. minimum energy path: relaxation at p = 0 from the lowest saddle
     // nudged both ways along the branch it was found on
     let mut mep = Vec::new();
@@ -793,6 +945,7 @@ pub fn analyse_single(
         }
     }
 
+    lap("minimum energy path", &mut timings);
     // both landscapes continue past the two minima along the volume-
     // controlled branches (inflated natural branch above the natural state,
     // deflated inverted branch below the inverted state), so that each
@@ -835,6 +988,7 @@ pub fn analyse_single(
         *l = ext;
     }
 
+    lap("extension", &mut timings);
     // stability of the path points under volume control
     if params.classify_path {
         for (r, s) in path.iter_mut().zip(&path_states) {
@@ -845,6 +999,7 @@ pub fn analyse_single(
         }
     }
 
+    lap("path stability", &mut timings);
     let steps = [
         Some(&n_minus),
         Some(&n_plus),
@@ -867,6 +1022,7 @@ pub fn analyse_single(
         path,
         stationary,
         bistable,
+        inverted_search: inverted_verdict,
         stable_states_m,
         energy_barrier_j,
         energy_release_j,
@@ -879,5 +1035,6 @@ pub fn analyse_single(
         steps,
         newton_iterations,
         notes,
+        timings,
     })
 }

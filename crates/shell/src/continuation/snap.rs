@@ -56,14 +56,14 @@ pub struct SnapPathParams {
 impl SnapPathParams {
     /// Defaults for a volume scale `v` (e.g. the cavity volume) and a pole
     /// travel scale `h` (e.g. the dome height): steps `v/200 .. v/25`,
-    /// minimum `v * 2e-5`, overshoot `v/400`, monitor steps up to `h/8`.
+    /// minimum `v * 1e-4`, overshoot `v/400`, monitor steps up to `h/8`.
     pub fn for_scales(v: f64, h: f64) -> Self {
         let (v, h) = (v.abs(), h.abs());
         Self {
             newton: NewtonParams::default(),
             initial_step: v / 200.0,
             max_step: v / 25.0,
-            min_step: v * 2e-5,
+            min_step: v * 1e-4,
             growth: 1.5,
             fast_iterations: 4,
             max_monitor_step: h / 8.0,

@@ -3,6 +3,8 @@
 //! direction of `phi` for any nonsingular `K`, saddle points included).
 //! Accept `alpha` when `|G(x + alpha dx)| <= (1 - c alpha) |G(x)|` (Armijo,
 //! `c = 1e-4`); a step that inverts an element counts as a failure and is halved.
+//! Divergence detection: after four iterations, two iterations that do not
+//! halve the residual stop Newton (`stagnation_check`).
 
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +28,10 @@ pub struct NewtonParams {
     /// Factorisation of the Newton systems (default sparse LU).
     #[serde(default)]
     pub linear_solver: LinearSolver,
+    /// Stop early when two iterations fail to halve the residual (after
+    /// four iterations; default true): no solution is near.
+    #[serde(default)]
+    pub stagnation_check: bool,
 }
 
 impl Default for NewtonParams {
@@ -35,6 +41,7 @@ impl Default for NewtonParams {
             tolerance: 1e-10,
             max_halvings: 12,
             linear_solver: LinearSolver::default(),
+            stagnation_check: true,
         }
     }
 }
@@ -92,6 +99,21 @@ pub fn newton_with<M: Material>(
                 info.iterations, params.tolerance
             )));
         }
+        // divergence detection: Newton near a regular solution gains
+        // digits every iteration; two iterations that do not halve the
+        // residual (after the first few) mean there is no solution nearby
+        let k_it = info.iterations;
+        if params.stagnation_check && k_it >= 4 {
+            let r = &info.residual_norms;
+            if r[k_it] > 0.5 * r[k_it - 2] {
+                return Err(fail(format!(
+                    "stagnating: residual {:e} after {k_it} iterations (was {:e} two \
+                     iterations before)",
+                    r[k_it],
+                    r[k_it - 2]
+                )));
+            }
+        }
         let k = ev
             .tangent
             .as_ref()
@@ -104,7 +126,9 @@ pub fn newton_with<M: Material>(
         let mut accepted = None;
         for _ in 0..=params.max_halvings {
             let trial = problem.update(&state, &dx, alpha);
-            if let Ok(tev) = problem.evaluate(&trial, target, true) {
+            // the full step is usually accepted: assemble its tangent at
+            // once; shorter trials get the residual only
+            if let Ok(tev) = problem.evaluate(&trial, target, alpha == 1.0) {
                 let tn = problem.residual_norm(&tev.residual);
                 if tn.is_finite() && tn <= (1.0 - ARMIJO * alpha) * norm {
                     accepted = Some((trial, tev, tn));
@@ -113,6 +137,13 @@ pub fn newton_with<M: Material>(
             }
             alpha *= 0.5;
         }
+        let accepted = match accepted {
+            Some((t, tev, tn)) if tev.tangent.is_none() => {
+                let full = problem.evaluate(&t, target, true)?;
+                Some((t, full, tn))
+            }
+            other => other,
+        };
         let Some((s, e, n)) = accepted else {
             return Err(fail(format!(
                 "line search failed at iteration {} (residual {norm:e})",

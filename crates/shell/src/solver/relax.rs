@@ -16,7 +16,8 @@
 //! being met) and moves the
 //! monitored scalar (for example the pole displacement) by at most
 //! `max_monitor_step`; then `dt` grows by `max_growth`. Otherwise the step
-//! is retried with `dt` times `shrink` (defaults: growth 1.3, shrink 0.5,
+//! is halved up to four times (a rough start far from the constraints needs
+//! partial constraint corrections), and then retried with `dt` times `shrink` (defaults: growth 1.3, shrink 0.5,
 //! the fewest solves on the fabricated shell's minimum energy path). At small `dt` a step is a short move down the
 //! energy; as `dt` grows the steps become Newton steps, which converge
 //! quadratically to the minimum the flow reached (the merit test keeps a
@@ -43,6 +44,9 @@ use super::newton::NewtonParams;
 use crate::assembly::{Control, Problem, State};
 use crate::error::ShellError;
 use crate::material::Material;
+
+/// Step halvings along a rejected step before `dt` is reduced.
+const MAX_BACKTRACKS: usize = 4;
 
 /// Relaxation settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -215,9 +219,8 @@ pub fn relax<M: Material>(
         let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
         let dx = linear.solve(&k, &rhs);
         solves += 1;
-        let trial = dx.ok().map(|dx| problem.update(&state, &dx, 1.0));
-        let accepted = trial.and_then(|t| {
-            let e = problem.evaluate(&t, target, true).ok()?;
+        let try_accept = |t: State| {
+            let e = problem.evaluate(&t, target, false).ok()?;
             let r = problem.residual_norm(&e.residual);
             if !r.is_finite() {
                 return None;
@@ -237,11 +240,36 @@ pub fn relax<M: Material>(
                     return None;
                 }
             }
-            Some((t, e, r))
-        });
+            Some((t, r))
+        };
+        // backtrack along the step before shrinking dt: far from the
+        // constraint manifold (a rough initial guess) the linearised
+        // constraint correction alone can raise the merit at any dt
+        let mut accepted = None;
+        let mut full_step = true;
+        if let Ok(dx) = &dx {
+            let mut alpha = 1.0;
+            for _ in 0..MAX_BACKTRACKS {
+                if let Some(ok) = try_accept(problem.update(&state, dx, alpha)) {
+                    accepted = Some(ok);
+                    break;
+                }
+                alpha *= 0.5;
+                full_step = false;
+            }
+        }
+        let accepted = match accepted {
+            Some((t, r)) => match problem.evaluate(&t, target, true) {
+                Ok(e) => Some((t, e, r)),
+                Err(_) => None,
+            },
+            None => None,
+        };
         match accepted {
             Some((t, e, r)) => {
-                dt *= params.max_growth;
+                if full_step {
+                    dt *= params.max_growth;
+                }
                 state = t;
                 ev = e;
                 norm = r;

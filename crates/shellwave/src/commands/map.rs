@@ -9,7 +9,9 @@
 //! not in the file yet. A point whose geometry is impossible (the offset
 //! band self-intersects, `T >= R^2/(6H)`) is recorded as
 //! `invalid_geometry`; a point whose analysis fails is recorded as `failed`
-//! with the error. Neither stops the map.
+//! with the error, and so is a point where the search for the inverted
+//! state failed (bistability undetermined; `analyse_single` itself calls
+//! such a shell "not bistable"). Neither stops the map.
 //!
 //! At the end: `DIR/map.json` (summary) and the maps
 //! ([`crate::figures::shell_maps`]).
@@ -30,6 +32,9 @@ use crate::sweep::{self, SweepRecord};
 
 /// Largest count of one grid axis.
 const MAX_COUNT: usize = 1000;
+
+/// Failed points named on stderr at the end of a run.
+const SHOWN_FAILURES: usize = 5;
 
 /// Arguments of `shellwave map`.
 #[derive(Debug, Args)]
@@ -284,6 +289,18 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
             rec.steps = a.steps;
             rec.newton_iterations = a.newton_iterations;
             rec.message = one_line(&a.notes.join("; "));
+            // `analyse_single` reports "not bistable" both when the mirrored
+            // shape relaxes back to the natural state (a monostable shell)
+            // and when that relaxation fails (nothing is known); the second
+            // is a solver failure, not a monostable point
+            if a.inverted_search == shell::analysis::InvertedSearch::Failed {
+                rec.status = MapStatus::Failed;
+                rec.bistable = None;
+                rec.message = format!(
+                    "bistability undetermined (the search for the inverted state failed): {}",
+                    rec.message
+                );
+            }
         }
         Ok(Err(e)) => rec.message = one_line(&format!("analysis failed: {e}")),
         Err(panic) => {
@@ -589,12 +606,27 @@ pub fn run(args: MapArgs) -> Result<()> {
     for (k, e) in &info.failed {
         eprintln!("warning: map point {k} could not be recorded: {e}");
     }
-    for r in records.iter().filter(|r| r.status == MapStatus::Failed) {
+    let failed: Vec<&MapRecord> = records
+        .iter()
+        .filter(|r| r.status == MapStatus::Failed)
+        .collect();
+    for r in failed.iter().take(SHOWN_FAILURES) {
+        let short: String = r.message.chars().take(240).collect();
+        let more = if short.len() < r.message.len() {
+            " ..."
+        } else {
+            ""
+        };
         eprintln!(
-            "warning: H = {:.4} mm, T = {:.4} mm failed: {}",
+            "warning: H = {:.4} mm, T = {:.4} mm failed: {short}{more}",
             r.h_m * 1e3,
             r.t_m * 1e3,
-            r.message
+        );
+    }
+    if failed.len() > SHOWN_FAILURES {
+        eprintln!(
+            "warning: {} more points failed (messages in map.csv and map.json)",
+            failed.len() - SHOWN_FAILURES
         );
     }
     let c = counts(&records);

@@ -491,6 +491,14 @@ fn run_single(args: &ShellArgs) -> Result<()> {
             "{} steps, {} Newton iterations, {:.2} s",
             a.steps, a.newton_iterations, wall_s
         );
+        println!(
+            "time per phase: {}",
+            a.timings
+                .iter()
+                .map(|(l, t)| format!("{l} {t:.2} s"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
         for n in &a.notes {
             println!("note: {n}");
         }

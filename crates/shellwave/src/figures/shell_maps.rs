@@ -194,10 +194,12 @@ fn bistability(records: &[MapRecord], axes: MapAxes, grid: &Grid<'_>, note: &str
     let (xl, yl) = axes.labels();
     let (x0, x1) = Grid::span(&grid.x);
     let (y0, y1) = Grid::span(&grid.y);
+    // room above the grid for the legend
+    let y_top = y1 + 0.4 * (y1 - y0);
     let mut fig = Figure::new(format!("Bistability of single shells ({note})"), xl, yl)
         .x_range(x0, x1)
-        .y_range(y0, y1)
-        .legend(Legend::Best);
+        .y_range(y0, y_top)
+        .legend(Legend::UpperLeft);
     let cats: [(&str, usize, Pick); 4] = [
         ("bistable", 0, MapRecord::is_bistable),
         ("monostable", 1, MapRecord::monostable),
