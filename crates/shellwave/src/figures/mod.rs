@@ -5,6 +5,7 @@
 //! records behind them (`DIR/records/*.json`).
 
 pub mod chain;
+pub mod shell;
 pub mod shell_maps;
 pub mod theory;
 
@@ -17,6 +18,18 @@ use std::path::{Path, PathBuf};
 
 /// Names and one-line descriptions of the figures.
 pub const FIGURES: &[(&str, &str)] = &[
+    (
+        "fig1",
+        "U(u_pole) of single shells, H/R = 0.59, T/R = 0.0787 and 0.1653 (FE: minimum energy path)",
+    ),
+    (
+        "fig2",
+        "single shells: U_r and the monostable/bistable regions over H/R x T/R (FE map, 8 x 8)",
+    ),
+    (
+        "fig6",
+        "single shells: U_b/(mu R H T) and U_r/(mu R H T) over H in [10, 20] mm x T in [2, 6] mm (FE map, 10 x 10)",
+    ),
     (
         "fig8",
         "u_pole,j(t) of every shell: N = 10 forward and backward, N = 12 forward; 10-25 psi pulses forward and backward",
@@ -313,6 +326,9 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 &mut files,
             );
         }
+        "fig1" => files.extend(shell::fig1(out)?),
+        "fig2" => files.extend(shell::fig2(out)?),
+        "fig6" => files.extend(shell::fig6(out)?),
         "fig13" => {
             let rec = out.join("records");
             let spec = "builtin:default";
