@@ -48,7 +48,7 @@ use crate::continuation::snap::{trace_volume_legs, SnapPathParams, VolumePath};
 use crate::error::ShellError;
 use crate::shells::SingleShell;
 use crate::solver::{newton, relax, NewtonParams, RelaxParams};
-use crate::stability::state_stability;
+use crate::stability::{free_modes, state_stability};
 
 /// Which equilibrium branch a point lies on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -107,8 +107,16 @@ pub struct StationaryState {
     pub index: usize,
     /// Zero eigenvalues (within the tolerance of [`crate::stability`]).
     pub zero: usize,
-    /// Classification from the index.
+    /// Classification from the global index (negative modes that are not
+    /// mesh-scale; [`crate::stability::free_modes`]), when the modes were
+    /// computed; otherwise from `index`.
     pub kind: StationaryKind,
+    /// Negative modes that are global (participation ratio >=
+    /// [`crate::stability::LOCAL_MODE_PARTICIPATION`]), when computed.
+    pub global_index: Option<usize>,
+    /// The negative and zero modes (eigenvalue, participation ratio,
+    /// mesh-scale or not), when computed.
+    pub modes: Vec<crate::stability::Mode>,
     /// Where it was found.
     pub source: String,
 }
@@ -138,6 +146,10 @@ pub struct AnalysisParams {
     pub classify_path: bool,
     /// Compute the minimum energy path by relaxation from the lowest saddle.
     pub mep: bool,
+    /// Compute the negative modes of the stationary states and classify
+    /// them as global or mesh-scale (default true; dense, about a second
+    /// per state with a negative eigenvalue).
+    pub modes: bool,
     /// Newton settings.
     pub newton: NewtonParams,
 }
@@ -149,6 +161,7 @@ impl Default for AnalysisParams {
             inflation_factor: 0.3,
             classify_path: true,
             mep: true,
+            modes: true,
             newton: NewtonParams::default(),
         }
     }
@@ -725,13 +738,28 @@ pub fn analyse_single(
         let v = problem.cavity_volume(s);
         let st = state_stability(problem, s, v)?;
         let ev = problem.evaluate(s, v, false)?;
+        // modes only where something is negative (a second per state)
+        let (modes, global_index) = if params.modes && st.free.negative + st.free.zero > 0 {
+            let modes = free_modes(problem, s, v)?;
+            let global = modes
+                .iter()
+                .filter(|m| !m.local && m.eigenvalue < 0.0)
+                .count();
+            (modes, Some(global))
+        } else if params.modes {
+            (Vec::new(), Some(0))
+        } else {
+            (Vec::new(), None)
+        };
         Ok(StationaryState {
             u_pole_m: monitor(s),
             dv_m3: v - v_ref,
             energy_j: ev.energy,
             index: st.free.negative,
             zero: st.free.zero,
-            kind: kind_of(st.free.negative),
+            kind: kind_of(global_index.unwrap_or(st.free.negative)),
+            global_index,
+            modes,
             source,
         })
     };

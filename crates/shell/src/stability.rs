@@ -473,3 +473,54 @@ mod tests {
         assert!((participation_ratio(&[0.5; 100]) - 1.0).abs() < 1e-12);
     }
 }
+
+/// A non-positive mode of the tangent under pressure control.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Mode {
+    /// Eigenvalue of the scaled `Z^T K Z` ([`scaled_dense_tangent`] units).
+    pub eigenvalue: f64,
+    /// Participation ratio over the displacement dofs ([`participation_ratio`]).
+    pub participation: f64,
+    /// Classified as mesh-scale (localised on a few surface nodes, the
+    /// crease-like or spurious modes of spec section 3) rather than global.
+    pub local: bool,
+}
+
+/// Participation ratio below which a mode counts as mesh-scale: a mode on
+/// about 2 % of the displacement dofs or fewer. Global modes of the shells
+/// studied here have ratios of 0.1 and more.
+pub const LOCAL_MODE_PARTICIPATION: f64 = 0.02;
+
+/// The negative (and zero) modes of `state` with the control constraint
+/// dropped (the conjugate load held fixed: pressure control for a volume
+/// problem), from the dense restricted eigenproblem ([`restricted_eigen`]),
+/// each with its participation ratio and classification. Dense: about a
+/// second on the default single-shell mesh, meant for the few stationary
+/// states of an analysis.
+pub fn free_modes<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+) -> Result<Vec<Mode>, ShellError> {
+    let a = scaled_dense_tangent(problem, state, target)?;
+    let n = a.nrows();
+    let m_p = PRESSURE_DOFS * problem.mesh.elements.len();
+    let free = a.submatrix(0, 0, n - 1, n - 1).to_owned();
+    let (values, modes) = restricted_eigen(&free, m_p)?;
+    let scale = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let tol = ZERO_TOLERANCE * scale;
+    let mut out = Vec::new();
+    for (c, &lambda) in values.iter().enumerate() {
+        if lambda > tol {
+            break;
+        }
+        let v: Vec<f64> = (0..modes.nrows()).map(|i| modes[(i, c)]).collect();
+        let participation = participation_ratio(&v);
+        out.push(Mode {
+            eigenvalue: lambda,
+            participation,
+            local: participation < LOCAL_MODE_PARTICIPATION,
+        });
+    }
+    Ok(out)
+}

@@ -48,6 +48,12 @@ fn fabricated_shell_is_bistable_with_consistent_path_and_mep() {
         .filter(|s| s.kind == StationaryKind::Saddle)
         .collect();
     assert!(saddles.len() >= 2, "{:?}", a.stationary);
+    // their unstable modes are global, not mesh-scale
+    for s in &saddles {
+        assert_eq!(s.global_index, Some(1));
+        assert_eq!(s.modes.len(), 1);
+        assert!(s.modes[0].participation > 0.1, "{:?}", s.modes);
+    }
     let ub = a.energy_barrier_j.unwrap();
     let ur = a.energy_release_j.unwrap();
     println!("U_b = {ub:e} J, U_r = {ur:e} J, saddles {:?}", saddles);

@@ -463,14 +463,24 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         );
         for s in &a.stationary {
             println!(
-                "  p = 0 state: u_pole = {:8.3} mm, dV = {:8.3} ml, U = {:8.4} mJ, index {} ({:?}; {})",
+                "  p = 0 state: u_pole = {:8.3} mm, dV = {:8.3} ml, U = {:8.4} mJ, index {}{} ({:?}; {})",
                 s.u_pole_m * 1e3,
                 s.dv_m3 * 1e6,
                 s.energy_j * 1e3,
                 s.index,
+                s.global_index
+                    .map_or(String::new(), |g| format!(" (global {g})")),
                 s.kind,
                 s.source
             );
+            for m in &s.modes {
+                println!(
+                    "      mode: eigenvalue {:+.3e}, participation ratio {:.3} ({})",
+                    m.eigenvalue,
+                    m.participation,
+                    if m.local { "mesh-scale" } else { "global" }
+                );
+            }
         }
         println!(
             "U_b = {} (U_b/(mu R H T) = {}), U_r = {} (U_r/(mu R H T) = {})",
