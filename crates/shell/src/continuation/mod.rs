@@ -2,8 +2,11 @@
 //! maxima; jumps at volume limit points, where pole or arc-length control is
 //! needed). [`pole`]: prescribed mean displacement of a node set (the pole
 //! cap) with adaptive steps. [`snap`]: volume control with adaptive steps
-//! along legs, landing the snap at every volume limit point.
+//! along legs, landing the snap at every volume limit point. [`arclength`]:
+//! pseudo-arc-length continuation in the volume, through limit points and
+//! along the unstable branches.
 
+pub mod arclength;
 pub mod pole;
 pub mod snap;
 pub mod volume;

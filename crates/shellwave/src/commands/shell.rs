@@ -80,6 +80,10 @@ pub struct ShellArgs {
     /// skip the stability classification of every path point
     #[arg(long)]
     pub no_classify: bool,
+    /// also trace the deflation by pseudo-arc-length continuation through the
+    /// volume limit points and along the unstable branches (arclength.csv)
+    #[arg(long)]
+    pub arc_length: bool,
     /// sphere: inner radius A
     #[arg(long)]
     pub inner_radius: Option<String>,
@@ -328,6 +332,58 @@ fn plots(dir: &Path, a: &ShellAnalysis, files: &mut Vec<String>) -> Result<()> {
     Ok(())
 }
 
+/// Arc-length deflation from the natural state to twice the cavity volume
+/// (or until the step collapses), with the controlled index of every point.
+fn write_arc_length(
+    dir: &Path,
+    shell: &SingleShell,
+    files: &mut Vec<String>,
+    verbose: bool,
+) -> Result<()> {
+    use shell::continuation::arclength::{trace_arc_length, ArcLengthParams};
+    let p = &shell.problem;
+    let start = p.reference_state();
+    let v0 = p.cavity_volume(&start);
+    let path = trace_arc_length(
+        p,
+        &start,
+        -1.0,
+        -2.0 * v0,
+        0.5 * v0,
+        &ArcLengthParams::for_volume(v0),
+    )
+    .context("arc-length continuation")?;
+    let f = dir.join("arclength.csv");
+    let mut w =
+        csv::Writer::from_path(&f).with_context(|| format!("cannot write {}", f.display()))?;
+    w.write_record(["s", "dv_m3", "p_Pa", "U_J", "controlled_index"])?;
+    for q in &path.points {
+        w.write_record([
+            format!("{:.6e}", q.s),
+            format!("{:.9e}", q.volume_change),
+            format!("{:.6e}", q.pressure),
+            format!("{:.9e}", q.energy),
+            q.controlled_index.map_or(String::new(), |i| i.to_string()),
+        ])?;
+    }
+    w.flush()?;
+    files.push(f.display().to_string());
+    if verbose {
+        println!(
+            "arc length: {} points, controlled index changes at dV = {:?} ml{}",
+            path.points.len(),
+            path.index_changes
+                .iter()
+                .map(|&i| (path.points[i].volume_change * 1e7).round() / 10.0)
+                .collect::<Vec<_>>(),
+            path.stopped
+                .as_ref()
+                .map_or(String::new(), |s| format!("; ended early: {s}"))
+        );
+    }
+    Ok(())
+}
+
 fn run_single(args: &ShellArgs) -> Result<()> {
     let profile = ShellProfile::new(
         length(&args.r, "r")?,
@@ -419,6 +475,9 @@ fn run_single(args: &ShellArgs) -> Result<()> {
                 ),
             )?;
             files.push(dir.join("landscape_loaded.csv").display().to_string());
+        }
+        if args.arc_length {
+            write_arc_length(dir, &shell, &mut files, !args.json)?;
         }
         plots(dir, &a, &mut files)?;
         crate::output::write_json(&a, &dir.join("analysis.json"))?;
