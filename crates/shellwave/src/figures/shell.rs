@@ -89,11 +89,14 @@ pub fn fig1(out: &Path) -> Result<Vec<PathBuf>> {
         }
         caption.push(format!(
             "T/R = {t_over_r}: {} (inverted-state search: {:?}){}",
-            if a.bistable { "bistable" } else { "not bistable" },
+            if a.bistable {
+                "bistable"
+            } else {
+                "not bistable"
+            },
             a.inverted_search,
             match (a.energy_barrier_j, a.energy_release_j) {
-                (Some(b), Some(r)) =>
-                    format!(", U_b = {:.3} mJ, U_r = {:.3} mJ", b * 1e3, r * 1e3),
+                (Some(b), Some(r)) => format!(", U_b = {:.3} mJ, U_r = {:.3} mJ", b * 1e3, r * 1e3),
                 _ => String::new(),
             }
         ));
@@ -149,5 +152,10 @@ pub fn fig2(out: &Path) -> Result<Vec<PathBuf>> {
 pub fn fig6(out: &Path) -> Result<Vec<PathBuf>> {
     let dir = out.join("records").join("fig6");
     map::run(map_args(dir.clone(), false))?;
-    copy_maps(&dir, out, "fig6", &["map_barrier", "map_release", "map_bistability"])
+    copy_maps(
+        &dir,
+        out,
+        "fig6",
+        &["map_barrier", "map_release", "map_bistability"],
+    )
 }
