@@ -1,0 +1,122 @@
+//! The search for the inverted state of a single shell
+//! ([`shell::analysis::find_inverted_state`], step 1 of
+//! [`shell::analyse_single`]): a definite verdict for thin and thick
+//! shells, and the thickness continuation that handles thick shells
+//! reproduces the direct relaxation where both work. Coarse meshes
+//! (16 x 2); the default-mesh cases are `#[ignore]`d (release: seconds).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use shell::analysis::{find_inverted_state, inverted_state_by_thickness, InvertedSearch};
+use shell::mesh::shell::ShellMeshParams;
+use shell::profile::ShellProfile;
+use shell::{AnalysisParams, SingleShell, SingleShellParams};
+
+fn shell(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell {
+    SingleShell::new(SingleShellParams {
+        profile: ShellProfile::new(25.4e-3, h_mm * 1e-3, t_mm * 1e-3, 20e-3).unwrap(),
+        mesh: ShellMeshParams {
+            n_along,
+            n_through,
+            ..ShellMeshParams::default()
+        },
+        ..SingleShellParams::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn thin_shell_relaxes_directly_from_the_mirrored_shape() {
+    let s = shell(15.0, 2.0, 16, 2);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
+    assert!(r.thickness_continuation.is_none());
+    let w = s.pole_displacement(r.state.as_ref().unwrap());
+    assert!(w < -1.8 * 15e-3, "pole {w:e}");
+}
+
+#[test]
+fn thickness_continuation_reproduces_the_direct_relaxation() {
+    let s = shell(15.0, 2.6, 16, 2);
+    let p = AnalysisParams::default();
+    let direct = find_inverted_state(&s, &p);
+    assert_eq!(direct.verdict, InvertedSearch::Found, "{:?}", direct.notes);
+    assert!(direct.thickness_continuation.is_none());
+    let cont = inverted_state_by_thickness(&s, &p);
+    assert_eq!(cont.verdict, InvertedSearch::Found, "{:?}", cont.notes);
+    let (t0, t_end) = cont.thickness_continuation.unwrap();
+    assert!(
+        t0 < 0.7 * 2.6e-3 && (t_end - 2.6e-3).abs() < 1e-12,
+        "{t0:e} {t_end:e}"
+    );
+    let (a, b) = (direct.state.unwrap(), cont.state.unwrap());
+    let (wa, wb) = (s.pole_displacement(&a), s.pole_displacement(&b));
+    let v = |st: &shell::State| s.problem.cavity_volume(st);
+    let e = |st: &shell::State| s.problem.evaluate(st, v(st), false).unwrap().energy;
+    println!("pole {wa:e} vs {wb:e}, U {:e} vs {:e}", e(&a), e(&b));
+    assert!((wa - wb).abs() < 1e-6, "pole {wa:e} vs {wb:e}");
+    assert!((e(&a) - e(&b)).abs() < 1e-6 * e(&a));
+}
+
+#[test]
+fn thick_shell_ends_at_a_fold_in_the_thickness() {
+    // H = 20 mm, T = 5 mm: the mirrored shape does not relax (an element
+    // at the clamp corner inverts); the inverted state of thinner shells
+    // folds before T
+    let s = shell(20.0, 5.0, 16, 2);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
+    assert!(r.state.is_none());
+    let (t0, t_end) = r.thickness_continuation.unwrap();
+    assert!(t0 < t_end && t_end < 5e-3, "{t0:e} {t_end:e}");
+    assert!(
+        r.notes.iter().any(|n| n.contains("ends at T")),
+        "{:?}",
+        r.notes
+    );
+}
+
+#[test]
+fn shallow_thick_shell_returns_to_the_natural_state() {
+    let s = shell(10.0, 6.0, 16, 2);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    assert_eq!(
+        r.verdict,
+        InvertedSearch::ReturnedToNatural,
+        "{:?}",
+        r.notes
+    );
+    assert!(r.state.is_none());
+}
+
+/// Default mesh, H = 15 mm: T = 4.2 mm (T/R = 0.165) is found by the
+/// thickness continuation (its fold lies at T = 4.3 mm on this mesh);
+/// H = 12 mm, T = 5 mm folds at T = 3.63 mm.
+#[test]
+#[ignore = "default mesh, a few seconds in release"]
+fn default_mesh_thick_shells() {
+    let p = AnalysisParams::default();
+    let s = shell(15.0, 4.2, 32, 4);
+    let r = find_inverted_state(&s, &p);
+    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
+    assert!((r.thickness_continuation.unwrap().1 - 4.2e-3).abs() < 1e-12);
+    let s = shell(12.0, 5.0, 32, 4);
+    let r = find_inverted_state(&s, &p);
+    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
+    let t_end = r.thickness_continuation.unwrap().1;
+    assert!((t_end - 3.63e-3).abs() < 0.05e-3, "{t_end:e}");
+}
+
+/// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.75 mm,
+/// where the inner element at the clamp corner collapses.
+#[test]
+#[ignore = "64 x 8 mesh, about 10 s in release"]
+fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
+    let s = shell(15.0, 4.2, 64, 8);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
+    assert!(
+        r.notes.iter().any(|n| n.contains("collapses")),
+        "{:?}",
+        r.notes
+    );
+}
