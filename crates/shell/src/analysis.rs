@@ -1165,7 +1165,10 @@ pub fn analyse_single(
     };
     stationary.push(classify(&reference, "as fabricated".into())?);
     if let Some(s) = &inverted {
-        stationary.push(classify(s, "inverted state (from the mirrored shape)".into())?);
+        stationary.push(classify(
+            s,
+            "inverted state (from the mirrored shape)".into(),
+        )?);
     }
     // (refined state, its index in `stationary`, the bracketing states)
     let mut saddle_states: Vec<(State, usize, State, State)> = Vec::new();
