@@ -285,6 +285,11 @@ fn shell_bad_input_is_refused_clearly() {
         (&["shell", "--mu", "NaN kPa"], "mu"),
         (&["shell", "--mesh", "4,1"], "too coarse"),
         (&["shell", "--mesh", "32"], "N_ALONG,N_THROUGH"),
+        (
+            &["shell", "--mesh", "32,4,1.5"],
+            "grading = 1.5 must lie in [0, 1)",
+        ),
+        (&["shell", "--mesh", "32,4,x"], "GRADING"),
         (&["shell", "--h", "20mm", "--t", "6mm"], "self-intersects"),
         (&["shell", "--kind", "double"], "not available yet"),
         (&["shell", "--kind", "sphere"], "--inner-radius"),

@@ -71,7 +71,8 @@ pub struct ShellArgs {
     /// rim support
     #[arg(long, value_enum, default_value = "clamped-rim")]
     pub support: Support,
-    /// elements along the meridian and through the thickness, e.g. 32,4
+    /// elements along the meridian and through the thickness, and optionally
+    /// the grading toward pole and foot in [0, 1) (default 0.5), e.g. 32,4 or 64,8,0.8
     #[arg(long)]
     pub mesh: Option<String>,
     /// skip the minimum energy path (faster; no landscape.csv)
@@ -117,11 +118,14 @@ fn pressure(text: &str, what: &str) -> Result<f64> {
     Ok(v)
 }
 
-/// Parses `N_ALONG,N_THROUGH`.
+/// Parses `N_ALONG,N_THROUGH[,GRADING]` (grading toward pole and foot in
+/// [0, 1), default 0.5).
 pub fn parse_mesh(text: &str) -> Result<ShellMeshParams> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let [a, t] = parts.as_slice() else {
-        bail!("--mesh {text:?}: expected N_ALONG,N_THROUGH, e.g. 32,4");
+    let (a, t, g) = match parts.as_slice() {
+        [a, t] => (a, t, None),
+        [a, t, g] => (a, t, Some(g)),
+        _ => bail!("--mesh {text:?}: expected N_ALONG,N_THROUGH[,GRADING], e.g. 32,4"),
     };
     let n_along = a
         .parse()
@@ -129,11 +133,17 @@ pub fn parse_mesh(text: &str) -> Result<ShellMeshParams> {
     let n_through = t
         .parse()
         .with_context(|| format!("--mesh {text:?}: N_THROUGH {t:?} is not a count"))?;
-    Ok(ShellMeshParams {
+    let mut mesh = ShellMeshParams {
         n_along,
         n_through,
         ..ShellMeshParams::default()
-    })
+    };
+    if let Some(g) = g {
+        mesh.grading = g
+            .parse()
+            .with_context(|| format!("--mesh {text:?}: GRADING {g:?} is not a number"))?;
+    }
+    Ok(mesh)
 }
 
 /// JSON summary of a single-shell analysis.
