@@ -51,10 +51,11 @@ use serde::{Deserialize, Serialize};
 use crate::assembly::State;
 use crate::constraints::RimSupport;
 use crate::continuation::snap::{trace_volume_legs, SnapPathParams, VolumePath};
+use crate::continuation::volume::extrapolate;
 use crate::error::ShellError;
 use crate::shells::SingleShell;
 use crate::solver::{newton, relax, NewtonParams, RelaxParams};
-use crate::stability::{free_modes, state_stability};
+use crate::stability::{free_modes, state_stability, StabilityAnalyser};
 
 /// Which equilibrium branch a point lies on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -256,27 +257,7 @@ fn kind_of(index: usize) -> StationaryKind {
 
 /// Linear interpolation of two states.
 fn lerp(a: &State, b: &State, t: f64) -> State {
-    let mut s = a.clone();
-    for (x, (ya, yb)) in s
-        .displacement
-        .iter_mut()
-        .zip(a.displacement.iter().zip(&b.displacement))
-    {
-        for k in 0..2 {
-            x[k] = ya[k] + t * (yb[k] - ya[k]);
-        }
-    }
-    for (x, (ya, yb)) in s
-        .element_pressure
-        .iter_mut()
-        .zip(a.element_pressure.iter().zip(&b.element_pressure))
-    {
-        for k in 0..3 {
-            x[k] = ya[k] + t * (yb[k] - ya[k]);
-        }
-    }
-    s.cavity_pressure = a.cavity_pressure + t * (b.cavity_pressure - a.cavity_pressure);
-    s
+    extrapolate(b, a, -t)
 }
 
 /// The unstable mode of a saddle `state` of `problem` (pressure control),
@@ -295,19 +276,12 @@ fn unstable_mode<M: crate::material::Material>(
     let n = problem.unknowns();
     let n_free = problem.free_displacements();
     let nodes = problem.mesh.nodes.len();
-    let lumped = problem.mesh.lumped_volumes();
-    let mut metric = vec![0.0; n_free];
-    let mut x = vec![0.0; n_free];
-    for node in 0..nodes {
-        for c in 0..2 {
-            if let Some(eq) = problem.equation(node, c) {
-                metric[eq] = lumped[node];
-                x[eq] = b.displacement[node][c] - a.displacement[node][c];
-            }
-        }
-    }
-    let mean = metric.iter().sum::<f64>() / n_free.max(1) as f64;
-    metric.iter_mut().for_each(|m| *m = m.max(1e-3 * mean));
+    let metric = problem.lumped_metric();
+    let (xa, xb) = (
+        problem.free_displacement_vector(a),
+        problem.free_displacement_vector(b),
+    );
+    let mut x: Vec<f64> = xb.iter().zip(&xa).map(|(p, q)| p - q).collect();
     let ev = problem.evaluate(state, 0.0, true).ok()?;
     let k = ev.tangent?;
     let mut solver = crate::solver::LinearSystemSolver::new(Default::default());
@@ -1026,9 +1000,13 @@ pub fn analyse_single(
         });
         states.push(b.path.states[i].clone());
     };
-    // land at volume dv (absolute) on the branch `onto` (states of both
-    // of its halves), Newton from the nearest state in volume
-    let land = |candidates: &[&TracedBranch], dv: f64| -> Option<(State, f64, f64)> {
+    // land at volume dv (absolute) on a branch (states of both of its
+    // halves), Newton from the nearest state in volume: the snap's record
+    let land = |candidates: &[&TracedBranch],
+                dv: f64,
+                leg: usize,
+                branch: Branch|
+     -> Option<(PathRecord, State)> {
         let mut best: Option<(&State, f64)> = None;
         for b in candidates {
             for i in 0..b.len() {
@@ -1043,7 +1021,17 @@ pub fn analyse_single(
             return None;
         }
         let (s, ev, _) = newton(problem, start, v_ref + dv, &params.newton).ok()?;
-        Some((s, ev.energy, ev.volume - v_ref))
+        let record = PathRecord {
+            leg,
+            branch,
+            dv_m3: ev.volume - v_ref,
+            p_pa: s.cavity_pressure,
+            u_pole_m: monitor(&s),
+            energy_j: ev.energy,
+            stable: None,
+            snap: true,
+        };
+        Some((record, s))
     };
     for i in 0..n_minus.len() {
         push(&mut path, &mut path_states, &n_minus, i, 0, false);
@@ -1055,18 +1043,9 @@ pub fn analyse_single(
     let natural_halves = [&n_minus, &n_plus];
     if let (Some(lim), Some(ip), Some(im)) = (n_minus.path.limit_point, &i_plus, &i_minus) {
         let dv_land = n_minus.dv(lim) - snap.overshoot;
-        match land(&inverted_halves, dv_land) {
-            Some((s, energy, dv)) => {
-                path.push(PathRecord {
-                    leg: 0,
-                    branch: Branch::Inverted,
-                    dv_m3: dv,
-                    p_pa: s.cavity_pressure,
-                    u_pole_m: monitor(&s),
-                    energy_j: energy,
-                    stable: None,
-                    snap: true,
-                });
+        match land(&inverted_halves, dv_land, 0, Branch::Inverted) {
+            Some((r, s)) => {
+                path.push(r);
                 path_states.push(s);
             }
             None => notes.push(format!(
@@ -1092,18 +1071,9 @@ pub fn analyse_single(
         }
         if let Some(lim_i) = ip.path.limit_point {
             let dv_back = ip.dv(lim_i) + snap.overshoot;
-            match land(&natural_halves, dv_back) {
-                Some((s, energy, dv)) => {
-                    path.push(PathRecord {
-                        leg: 1,
-                        branch: Branch::Natural,
-                        dv_m3: dv,
-                        p_pa: s.cavity_pressure,
-                        u_pole_m: monitor(&s),
-                        energy_j: energy,
-                        stable: None,
-                        snap: true,
-                    });
+            match land(&natural_halves, dv_back, 1, Branch::Natural) {
+                Some((r, s)) => {
+                    path.push(r);
                     path_states.push(s);
                     let mut up: Vec<usize> = (0..n_minus.len())
                         .filter(|&i| n_minus.dv(i) > dv_back)
@@ -1422,9 +1392,11 @@ pub fn analyse_single(
     lap("extension", &mut timings);
     // stability of the path points under volume control
     if params.classify_path {
+        // one analyser: the symbolic factorisation is shared by all points
+        let mut analyser = StabilityAnalyser::default();
         for (r, s) in path.iter_mut().zip(&path_states) {
             let v = v_ref + r.dv_m3;
-            if let Ok(st) = state_stability(problem, s, v) {
+            if let Ok(st) = analyser.classify(problem, s, v) {
                 r.stable = Some(st.stable_controlled());
             }
         }

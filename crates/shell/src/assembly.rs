@@ -364,6 +364,36 @@ impl<M: Material> Problem<M> {
         }
     }
 
+    /// Free displacements of `state` in the unknown ordering (length
+    /// [`Self::free_displacements`]).
+    pub fn free_displacement_vector(&self, state: &State) -> Vec<f64> {
+        let mut x = vec![0.0; self.n_free];
+        for (d, eq) in self.dof_map.iter().enumerate() {
+            if let Some(eq) = eq {
+                x[*eq] = state.displacement[d / 2][d % 2];
+            }
+        }
+        x
+    }
+
+    /// Lumped volume metric of the free displacements: each dof gets its
+    /// node's [`Mesh::lumped_volumes`] entry, floored at 1e-3 of the mean
+    /// (nodes on the axis carry no volume) so the metric stays definite.
+    /// The metric of the gradient flow ([`crate::solver::relax()`]) and of
+    /// inverse iteration for modes.
+    pub fn lumped_metric(&self) -> Vec<f64> {
+        let lumped = self.mesh.lumped_volumes();
+        let mut metric = vec![0.0; self.n_free];
+        for (d, eq) in self.dof_map.iter().enumerate() {
+            if let Some(eq) = eq {
+                metric[*eq] = lumped[d / 2];
+            }
+        }
+        let mean = metric.iter().sum::<f64>() / self.n_free.max(1) as f64;
+        metric.iter_mut().for_each(|m| *m = m.max(1e-3 * mean));
+        metric
+    }
+
     /// Adds `dx` (unknown ordering) times `alpha` to `state`.
     pub fn update(&self, state: &State, dx: &[f64], alpha: f64) -> State {
         let mut s = state.clone();

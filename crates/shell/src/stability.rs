@@ -404,12 +404,14 @@ impl StabilityAnalyser {
     }
 }
 
+/// Seeded random matrices shared by the tests of this module and of
+/// [`crate::solver::ldlt`].
 #[cfg(test)]
-mod tests {
-    #![allow(clippy::unwrap_used, clippy::expect_used)]
-    use super::*;
+pub(crate) mod test_matrices {
+    use faer::Mat;
 
-    fn rng(seed: u64) -> impl FnMut() -> f64 {
+    /// Seeded uniform numbers in `[-0.5, 0.5)`.
+    pub(crate) fn rng(seed: u64) -> impl FnMut() -> f64 {
         let mut state = seed;
         move || {
             state = state
@@ -420,7 +422,7 @@ mod tests {
     }
 
     /// Random symmetric indefinite `K` (shifted) and random full-rank `B`.
-    fn kkt(n: usize, m: usize, shift: f64, seed: u64) -> Mat<f64> {
+    pub(crate) fn kkt(n: usize, m: usize, shift: f64, seed: u64) -> Mat<f64> {
         let mut r = rng(seed);
         let g = Mat::<f64>::from_fn(n, n, |_, _| r());
         let b = Mat::<f64>::from_fn(m, n, |_, _| r());
@@ -431,6 +433,13 @@ mod tests {
             (false, false) => 0.0,
         })
     }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used)]
+    use super::test_matrices::kkt;
+    use super::*;
 
     #[test]
     fn kkt_inertia_rule_matches_explicit_null_space() {

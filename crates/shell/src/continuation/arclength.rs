@@ -136,19 +136,10 @@ pub fn trace_arc_length<M: Material>(
             .ok()
             .map(|st| st.controlled.negative)
     };
-    // state <-> vector in unknown ordering
-    let zero = vec![0.0; n];
+    // free displacements in the unknown ordering, padded to all unknowns
     let to_vec = |s: &State| -> Vec<f64> {
-        // difference from the reference state in unknown ordering
-        let r = problem.reference_state();
-        let mut x = zero.clone();
-        for (node, (a, b)) in s.displacement.iter().zip(&r.displacement).enumerate() {
-            for c in 0..2 {
-                if let Some(eq) = problem.equation(node, c) {
-                    x[eq] = a[c] - b[c];
-                }
-            }
-        }
+        let mut x = problem.free_displacement_vector(s);
+        x.resize(n, 0.0);
         x
     };
     let ev0 = problem.evaluate(start, v0, false)?;

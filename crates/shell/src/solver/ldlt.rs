@@ -453,29 +453,7 @@ mod tests {
     use crate::stability::inertia as dense_inertia;
     use faer::Mat;
 
-    fn rng(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        }
-    }
-
-    /// Random symmetric indefinite `K` (shifted) and random full-rank `B`,
-    /// as in the tests of `crate::stability`.
-    fn kkt(n: usize, m: usize, shift: f64, seed: u64) -> Mat<f64> {
-        let mut r = rng(seed);
-        let g = Mat::<f64>::from_fn(n, n, |_, _| r());
-        let b = Mat::<f64>::from_fn(m, n, |_, _| r());
-        Mat::from_fn(n + m, n + m, |i, j| match (i < n, j < n) {
-            (true, true) => 0.5 * (g[(i, j)] + g[(j, i)]) + if i == j { shift } else { 0.0 },
-            (true, false) => b[(j - n, i)],
-            (false, true) => b[(i - n, j)],
-            (false, false) => 0.0,
-        })
-    }
+    use crate::stability::test_matrices::{kkt, rng};
 
     /// Triplets of the nonzero entries of `a` (column by column).
     fn triplets(a: &Mat<f64>) -> Tangent {

@@ -129,20 +129,8 @@ pub fn relax<M: Material>(
         reason: format!("relaxation: {reason}"),
     };
     let n_free = problem.free_displacements();
-    let lumped = problem.mesh.lumped_volumes();
-    let mut metric = vec![0.0; n_free];
-    for (node, &m) in lumped.iter().enumerate() {
-        for c in 0..2 {
-            if let Some(eq) = problem.equation(node, c) {
-                metric[eq] = m;
-            }
-        }
-    }
+    let metric = problem.lumped_metric();
     let mean_m = metric.iter().sum::<f64>() / n_free.max(1) as f64;
-    for m in &mut metric {
-        // the axis nodes carry no volume (r = 0): keep the metric definite
-        *m = m.max(1e-3 * mean_m);
-    }
     let mut linear = LinearSystemSolver::new(params.newton.linear_solver);
     let mut state = start.clone();
     let mut ev = problem.evaluate(&state, target, true)?;

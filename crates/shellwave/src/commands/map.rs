@@ -22,7 +22,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde::{Deserialize, Serialize};
-use shell::mesh::shell::{ShellMeshParams, MIN_ALONG, MIN_THROUGH};
+use shell::mesh::shell::ShellMeshParams;
 use shell::profile::ShellProfile;
 use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
 use units::Dimension;
@@ -385,35 +385,8 @@ pub fn parse_range(flag: &str, what: &str, text: &str, dim: Dimension) -> Result
     })
 }
 
-/// Parses `N_ALONG,N_THROUGH`.
-pub fn parse_mesh(text: &str) -> Result<ShellMeshParams> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let bad = || {
-        anyhow::anyhow!(
-            "--mesh '{text}': expected N_ALONG,N_THROUGH (whole numbers, e.g. 32,4; at least \
-             {MIN_ALONG},{MIN_THROUGH})"
-        )
-    };
-    if parts.len() != 2 {
-        return Err(bad());
-    }
-    let n_along: usize = parts[0].parse().map_err(|_| bad())?;
-    let n_through: usize = parts[1].parse().map_err(|_| bad())?;
-    if n_along < MIN_ALONG || n_through < MIN_THROUGH {
-        bail!(
-            "--mesh '{text}': too coarse (at least {MIN_ALONG} elements along and \
-             {MIN_THROUGH} through the thickness)"
-        );
-    }
-    if n_along > 2000 || n_through > 200 {
-        bail!("--mesh '{text}': too fine (at most 2000 along and 200 through the thickness)");
-    }
-    Ok(ShellMeshParams {
-        n_along,
-        n_through,
-        ..ShellMeshParams::default()
-    })
-}
+/// Parses `--mesh` (shared with `shellwave shell`).
+pub use super::shell::parse_mesh;
 
 fn parse_positive(flag: &str, text: &str, dim: Dimension, zero_ok: bool) -> Result<f64> {
     let v = units::parse(text, dim).with_context(|| format!("{flag} '{text}'"))?;

@@ -118,30 +118,46 @@ fn pressure(text: &str, what: &str) -> Result<f64> {
     Ok(v)
 }
 
-/// Parses `N_ALONG,N_THROUGH[,GRADING]` (grading toward pole and foot in
-/// [0, 1), default 0.5).
+/// Parses `--mesh N_ALONG,N_THROUGH[,GRADING]` (whole counts between
+/// the coarsest meaningful mesh and 2000 x 200; grading toward pole and
+/// foot in [0, 1), default 0.5). Used by `shellwave shell` and `map`.
 pub fn parse_mesh(text: &str) -> Result<ShellMeshParams> {
+    use shell::mesh::shell::{MIN_ALONG, MIN_THROUGH};
+    let bad = || {
+        anyhow::anyhow!(
+            "--mesh '{text}': expected N_ALONG,N_THROUGH[,GRADING] (whole numbers, e.g. 32,4 \
+             or 64,8,0.8; at least {MIN_ALONG},{MIN_THROUGH})"
+        )
+    };
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     let (a, t, g) = match parts.as_slice() {
         [a, t] => (a, t, None),
         [a, t, g] => (a, t, Some(g)),
-        _ => bail!("--mesh {text:?}: expected N_ALONG,N_THROUGH[,GRADING], e.g. 32,4"),
+        _ => return Err(bad()),
     };
-    let n_along = a
-        .parse()
-        .with_context(|| format!("--mesh {text:?}: N_ALONG {a:?} is not a count"))?;
-    let n_through = t
-        .parse()
-        .with_context(|| format!("--mesh {text:?}: N_THROUGH {t:?} is not a count"))?;
+    let n_along: usize = a.parse().map_err(|_| bad())?;
+    let n_through: usize = t.parse().map_err(|_| bad())?;
+    if n_along < MIN_ALONG || n_through < MIN_THROUGH {
+        bail!(
+            "--mesh '{text}': too coarse (at least {MIN_ALONG} elements along and \
+             {MIN_THROUGH} through the thickness)"
+        );
+    }
+    if n_along > 2000 || n_through > 200 {
+        bail!("--mesh '{text}': too fine (at most 2000 along and 200 through the thickness)");
+    }
     let mut mesh = ShellMeshParams {
         n_along,
         n_through,
         ..ShellMeshParams::default()
     };
     if let Some(g) = g {
-        mesh.grading = g
-            .parse()
-            .with_context(|| format!("--mesh {text:?}: GRADING {g:?} is not a number"))?;
+        mesh.grading = g.parse().map_err(|_| {
+            anyhow::anyhow!("--mesh '{text}': GRADING '{g}' is not a number in [0, 1)")
+        })?;
+        if !(0.0..1.0).contains(&mesh.grading) {
+            bail!("--mesh '{text}': grading = {g} must lie in [0, 1)");
+        }
     }
     Ok(mesh)
 }
@@ -588,21 +604,8 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     Ok(())
 }
 
-/// One point of the sphere path.
-#[derive(Debug, Serialize)]
-struct SpherePoint {
-    dv_m3: f64,
-    #[serde(rename = "p_Pa")]
-    p_pa: f64,
-    p_exact_pa: f64,
-    u_pole_m: f64,
-    #[serde(rename = "U_J")]
-    u_j: f64,
-}
-
 fn run_sphere(args: &ShellArgs) -> Result<()> {
-    use shell::mesh::sphere::spherical_shell_quarter;
-    use shell::reference::ThickSphere;
+    use shell::verification::{sphere_path, sphere_path_with_mesh};
     let (Some(a), Some(b), Some(dv)) = (&args.inner_radius, &args.outer_radius, &args.dv_max)
     else {
         bail!("--kind sphere needs --inner-radius, --outer-radius and --dv-max");
@@ -616,63 +619,16 @@ fn run_sphere(args: &ShellArgs) -> Result<()> {
         bail!("--dv-max must be a positive volume");
     }
     let mu = pressure(&args.mu, "mu")?;
-    let (n_r, n_a) = match &args.mesh {
+    let steps = 40;
+    let t0 = Instant::now();
+    let pts = match &args.mesh {
         Some(m) => {
             let p = parse_mesh(m)?;
-            (p.n_through, p.n_along)
+            sphere_path_with_mesh(a, b, mu, dv_max, steps, p.n_through, p.n_along)
         }
-        None => (4, 8),
-    };
-    let t0 = Instant::now();
-    let mesh = spherical_shell_quarter(a, b, n_r, n_a)?;
-    let problem = shell::Problem::new(
-        mesh,
-        shell::NeoHookean::new(mu),
-        &[("axis", 0), ("symmetry", 1)],
-        "inner",
-    )?;
-    let steps = 40;
-    // the quarter model's cavity is half the sphere's
-    let dvs: Vec<f64> = (1..=steps)
-        .map(|k| 0.5 * dv_max * k as f64 / steps as f64)
-        .collect();
-    let pole_nodes: Vec<usize> = problem
-        .mesh
-        .node_set("inner")
-        .iter()
-        .copied()
-        .filter(|&n| problem.mesh.nodes[n][0] == 0.0)
-        .collect();
-    let mut poles = Vec::new();
-    let (path, _) = shell::continuation::volume::solve_volume_controlled_observed(
-        &problem,
-        &dvs,
-        &shell::VolumeControlParams::default(),
-        |s| poles.push(pole_nodes.first().map_or(0.0, |&n| s.displacement[n][1])),
-    )
-    .context("the sphere path failed")?;
-    let exact = ThickSphere {
-        inner: a,
-        outer: b,
-        shear_modulus: mu,
-    };
-    let mut pts = vec![SpherePoint {
-        dv_m3: 0.0,
-        p_pa: 0.0,
-        p_exact_pa: 0.0,
-        u_pole_m: 0.0,
-        u_j: 0.0,
-    }];
-    for (p, u) in path.iter().zip(&poles) {
-        let dv_full = 2.0 * p.volume_change;
-        pts.push(SpherePoint {
-            dv_m3: dv_full,
-            p_pa: p.pressure,
-            p_exact_pa: exact.pressure(exact.inner_radius(dv_full)),
-            u_pole_m: *u,
-            u_j: 2.0 * p.energy,
-        });
+        None => sphere_path(a, b, mu, dv_max, steps),
     }
+    .context("the sphere path failed")?;
     let max_err = pts
         .iter()
         .skip(1)
@@ -691,21 +647,22 @@ fn run_sphere(args: &ShellArgs) -> Result<()> {
                 format!("{:.6e}", p.p_exact_pa),
                 format!("{:.9e}", p.u_pole_m),
                 format!("{:.9e}", p.u_j),
-                String::new(),
+                p.stable.to_string(),
             ])?;
         }
         w.flush()?;
         files.push(f.display().to_string());
+        let dvs: Vec<f64> = pts.iter().map(|p| p.dv_m3).collect();
         let fig = Figure::new("Thick sphere, volume control", "dV (m^3)", "p (Pa)")
             .series(Series::line(
                 "FE",
-                pts.iter().map(|p| p.dv_m3).collect::<Vec<_>>(),
+                dvs.clone(),
                 pts.iter().map(|p| p.p_pa).collect::<Vec<_>>(),
             ))
             .series(
                 Series::line(
                     "closed form",
-                    pts.iter().map(|p| p.dv_m3).collect::<Vec<_>>(),
+                    dvs,
                     pts.iter().map(|p| p.p_exact_pa).collect::<Vec<_>>(),
                 )
                 .dashed()
@@ -720,11 +677,10 @@ fn run_sphere(args: &ShellArgs) -> Result<()> {
         "inner_radius_m": a,
         "outer_radius_m": b,
         "mu_Pa": mu,
-        "mesh": [n_r, n_a],
         "max_relative_pressure_error": max_err,
         "p_max_Pa": pts.iter().map(|p| p.p_pa).fold(f64::NEG_INFINITY, f64::max),
-        "steps": path.len(),
-        "newton_iterations": path.iter().map(|p| p.newton.iterations).sum::<usize>(),
+        "steps": pts.len().saturating_sub(1),
+        "newton_iterations": pts.iter().map(|p| p.newton_iterations).sum::<usize>(),
         "wall_s": t0.elapsed().as_secs_f64(),
         "files": files,
     });
@@ -733,7 +689,7 @@ fn run_sphere(args: &ShellArgs) -> Result<()> {
     } else {
         println!(
             "thick sphere A = {a} m, B = {b} m: {} steps, largest relative pressure error {max_err:.2e}",
-            path.len()
+            pts.len().saturating_sub(1)
         );
         for f in &files {
             println!("wrote {f}");
