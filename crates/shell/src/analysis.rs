@@ -48,11 +48,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::assembly::State;
+use crate::assembly::{Problem, State};
 use crate::constraints::RimSupport;
 use crate::continuation::snap::{trace_volume_legs, SnapPathParams, VolumePath};
 use crate::continuation::volume::extrapolate;
 use crate::error::ShellError;
+use crate::material::NeoHookean;
 use crate::shells::SingleShell;
 use crate::solver::{newton, relax, NewtonParams, RelaxParams};
 use crate::stability::{free_modes, state_stability, StabilityAnalyser};
@@ -904,12 +905,56 @@ pub fn analyse_single(
     shell: &SingleShell,
     params: &AnalysisParams,
 ) -> Result<ShellAnalysis, ShellError> {
-    let problem = &shell.problem;
     let profile = shell.params.profile;
-    let monitor = |s: &State| shell.pole_displacement(s);
-    let reference = problem.reference_state();
+    let clock = std::time::Instant::now();
+    let search = find_inverted_state(shell, params);
+    let case = Case {
+        problem: &shell.problem,
+        natural: shell.problem.reference_state(),
+        monitor: &|s: &State| shell.pole_displacement(s),
+        height: profile.height,
+        mu_rht: shell.params.shear_modulus * profile.radius * profile.height * profile.thickness,
+        support: shell.params.support,
+        natural_source: "as fabricated",
+        inverted_source: "inverted state (from the mirrored shape)",
+    };
+    let timings = vec![("inverted state".to_string(), clock.elapsed().as_secs_f64())];
+    analyse_case(&case, search, params, timings)
+}
+
+/// What [`analyse_case`] needs to know about a shell.
+pub(crate) struct Case<'a> {
+    /// The volume-controlled problem.
+    pub problem: &'a Problem<NeoHookean>,
+    /// The natural stable state at `p = 0` (the path starts there; `dV`
+    /// and, through `monitor`, `u_pole` are measured from it).
+    pub natural: State,
+    /// Pole displacement (zero at `natural`).
+    pub monitor: &'a dyn Fn(&State) -> f64,
+    /// Height scale `H` (tolerances, steps).
+    pub height: f64,
+    /// `mu R H T` (normalisation).
+    pub mu_rht: f64,
+    /// Support (reported).
+    pub support: RimSupport,
+    /// Labels of the two states in [`StationaryState::source`].
+    pub natural_source: &'static str,
+    pub inverted_source: &'static str,
+}
+
+/// Steps 2 to 7 of the module doc from the natural state and the outcome
+/// of the search for the inverted one.
+pub(crate) fn analyse_case(
+    case: &Case<'_>,
+    search: InvertedStateSearch,
+    params: &AnalysisParams,
+    mut timings: Vec<(String, f64)>,
+) -> Result<ShellAnalysis, ShellError> {
+    let problem = case.problem;
+    let monitor = case.monitor;
+    let reference = case.natural.clone();
     let v_ref = problem.cavity_volume(&reference);
-    let h = profile.height;
+    let h = case.height;
     let mut notes = Vec::new();
     let mut newton_iterations = 0;
     let pressure_problem = problem.clone().with_pressure_control();
@@ -919,20 +964,16 @@ pub fn analyse_single(
     };
 
     let mut clock = std::time::Instant::now();
-    let mut timings: Vec<(String, f64)> = Vec::new();
     let mut lap = |label: &str, timings: &mut Vec<(String, f64)>| {
         timings.push((label.to_string(), clock.elapsed().as_secs_f64()));
         clock = std::time::Instant::now();
     };
-    // 1. inverted state
-    let search = find_inverted_state(shell, params);
     newton_iterations += search.solves;
     notes.extend(search.notes);
     let inverted_verdict = search.verdict;
     let inverted = search.state;
     let dv_inverted = inverted.as_ref().map(|s| problem.cavity_volume(s) - v_ref);
 
-    lap("inverted state", &mut timings);
     // 2. branches
     let mut snap = SnapPathParams::for_scales(v_ref, h);
     snap.newton = params.newton;
@@ -974,6 +1015,13 @@ pub fn analyse_single(
         newton_iterations += b.path.points.iter().map(|p| p.iterations).sum::<usize>();
         if let Some(e) = &b.path.stopped {
             notes.push(format!("{:?} branch ended early: {e}", b.branch));
+        }
+        if b.path.jumps > 0 {
+            notes.push(format!(
+                "{:?} branch: stepped over {} singular point(s) where p(dV) goes on smoothly \
+                 (bifurcations, not volume limits)",
+                b.branch, b.path.jumps
+            ));
         }
     }
 
@@ -1133,12 +1181,9 @@ pub fn analyse_single(
             source,
         })
     };
-    stationary.push(classify(&reference, "as fabricated".into())?);
+    stationary.push(classify(&reference, case.natural_source.into())?);
     if let Some(s) = &inverted {
-        stationary.push(classify(
-            s,
-            "inverted state (from the mirrored shape)".into(),
-        )?);
+        stationary.push(classify(s, case.inverted_source.into())?);
     }
     // (refined state, its index in `stationary`, the bracketing states)
     let mut saddle_states: Vec<(State, usize, State, State)> = Vec::new();
@@ -1151,14 +1196,47 @@ pub fn analyse_single(
     .into_iter()
     .flatten()
     {
-        for i in 1..b.len() {
+        // sign changes of p, and a crossing just past the branch's end (a
+        // trace that stalled a few steps before p = 0: the last two points
+        // heading for zero within two of their steps)
+        let mut crossings: Vec<(usize, usize, f64)> = Vec::new();
+        let n_b = b.len();
+        for i in 1..n_b {
             let (p0, p1) = (b.path.points[i - 1].pressure, b.path.points[i].pressure);
             if (p0 * p1).is_nan() || p0 * p1 >= 0.0 {
                 continue;
             }
-            let t = p0 / (p0 - p1);
-            let guess = lerp(&b.path.states[i - 1], &b.path.states[i], t);
-            match newton(&pressure_problem, &guess, 0.0, &params.newton) {
+            crossings.push((i - 1, i, p0 / (p0 - p1)));
+        }
+        if n_b >= 5 && b.path.limit_point.is_some() {
+            // the secant over the last regular steps (the stall's own
+            // steps are tiny): from up to three points back
+            let last = n_b - 1;
+            let first = (last - 3..last)
+                .max_by(|&x, &y| {
+                    let d = |k: usize| (b.dv(k) - b.dv(last)).abs();
+                    d(x).total_cmp(&d(y))
+                })
+                .unwrap_or(last - 1);
+            let (p0, p1) = (b.path.points[first].pressure, b.path.points[last].pressure);
+            let peak = b.path.points[..n_b]
+                .iter()
+                .map(|q| q.pressure.abs())
+                .fold(0.0_f64, f64::max);
+            if p0 * p1 > 0.0 && p1.abs() < p0.abs() && p1.abs() < 0.1 * peak {
+                let t = p0 / (p0 - p1);
+                if t <= 3.0 {
+                    crossings.push((first, last, t));
+                }
+            }
+        }
+        for (i0, i, t) in crossings {
+            let guess = lerp(&b.path.states[i0], &b.path.states[i], t);
+            // from the interpolated state, else from the nearer end
+            let near = if t < 0.5 { i0 } else { i };
+            let refined = newton(&pressure_problem, &guess, 0.0, &params.newton)
+                .or_else(|_| newton(&pressure_problem, &b.path.states[near], 0.0, &params.newton));
+            match refined {
                 Ok((s, _, info)) => {
                     newton_iterations += info.iterations;
                     let w = monitor(&s);
@@ -1171,7 +1249,7 @@ pub fn analyse_single(
                         saddle_states.push((
                             s,
                             stationary.len() - 1,
-                            b.path.states[i - 1].clone(),
+                            b.path.states[i0].clone(),
                             b.path.states[i].clone(),
                         ));
                     }
@@ -1210,7 +1288,7 @@ pub fn analyse_single(
             .min_by(|a, b| a.1.energy_j.total_cmp(&b.1.energy_j))
             .map(|(i, s)| (i, s.clone()))
     });
-    let mu_rht = shell.params.shear_modulus * profile.radius * h * profile.thickness;
+    let mu_rht = case.mu_rht;
     let energy_barrier_j = saddle.as_ref().map(|(_, s)| s.energy_j - natural.energy_j);
     let energy_release_j = inverted_state
         .as_ref()
@@ -1419,7 +1497,7 @@ pub fn analyse_single(
         .map(|s| s.u_pole_m)
         .collect();
     Ok(ShellAnalysis {
-        support: shell.params.support,
+        support: case.support,
         unknowns: problem.unknowns(),
         elements: problem.mesh.elements.len(),
         path,
@@ -1439,5 +1517,102 @@ pub fn analyse_single(
         newton_iterations,
         notes,
         timings,
+    })
+}
+
+/// Everything [`analyse_double`] finds: the path analysis of
+/// [`analyse_case`] from the up state (pole displacement measured from
+/// it, so the down state sits at `-2 H_d`), and the fabrication.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DoubleShellAnalysis {
+    /// Path, stationary states, barrier, release, landscapes.
+    pub analysis: ShellAnalysis,
+    /// `H_d`: pole height of the up state above the flat configuration
+    /// (half the pole travel between the stable states, m).
+    pub half_travel_m: f64,
+    /// How the flattening of one half went.
+    pub flattening: crate::shells::Flattening,
+    /// Strain energy of the glued flat state (J).
+    pub flat_energy_j: f64,
+    /// Normalised residual of the flat state at zero pressure (an
+    /// equilibrium by construction).
+    pub flat_residual: f64,
+    /// Negative eigenvalues of the flat state under pressure control.
+    pub flat_index: usize,
+    /// Residual-stress energy of the stable states (J): the strain energy
+    /// of the up state (equal to the down state's).
+    pub stable_energy_j: f64,
+    /// `|U(down) - U(up)|` (J) before any symmetrisation.
+    pub stable_energy_asymmetry_j: f64,
+    /// `|H_d(down) + H_d(up)|` (m): the down state's pole height against
+    /// minus the up state's.
+    pub pole_asymmetry_m: f64,
+}
+
+/// Analyses a double shell (spec 1.2): the stable states
+/// ([`DoubleShell::stable_states`]: the up state from bent guesses, the
+/// down state its mirror image) and then the path analysis of a single
+/// shell, from the up state, with the down state as the inverted one.
+/// `U_b` and `U_r` are normalised by `mu R H T_total` (H of one half,
+/// `T_total = 2 T`).
+pub fn analyse_double(
+    shell: &mut crate::shells::DoubleShell,
+    params: &AnalysisParams,
+) -> Result<DoubleShellAnalysis, ShellError> {
+    let clock = std::time::Instant::now();
+    let pressure = shell.problem.clone().with_pressure_control();
+    let flat = pressure.evaluate(&shell.flat_state, 0.0, false)?;
+    let flat_residual = pressure.residual_norm(&flat.residual);
+    let flat_index = state_stability(&pressure, &shell.flat_state, 0.0)?
+        .free
+        .negative;
+    let (up, down, solves) = shell.stable_states(&params.newton)?;
+    let e_up = pressure.evaluate(&up, 0.0, false)?.energy;
+    let e_down = pressure.evaluate(&down, 0.0, false)?.energy;
+    let h_d = shell.half_travel();
+    let pole_asymmetry_m = (shell.pole_height(&down) + h_d).abs();
+    let profile = shell.params.profile;
+    let search = InvertedStateSearch {
+        verdict: InvertedSearch::Found,
+        state: Some(down),
+        notes: vec![format!(
+            "double shell: flat state residual {flat_residual:.2e}, index {flat_index}; up \
+             state at H_d = {:.4} mm from bent guesses, down state its mirror image \
+             (|dU| = {:.2e} J, |dH| = {:.2e} m)",
+            h_d * 1e3,
+            (e_down - e_up).abs(),
+            pole_asymmetry_m
+        )],
+        solves,
+        thickness_continuation: None,
+    };
+    let shell_ref: &crate::shells::DoubleShell = shell;
+    let monitor = |s: &State| shell_ref.pole_displacement(s);
+    let case = Case {
+        problem: &shell_ref.problem,
+        natural: up,
+        monitor: &monitor,
+        height: profile.height,
+        mu_rht: shell_ref.params.shear_modulus
+            * profile.radius
+            * profile.height
+            * 2.0
+            * profile.thickness,
+        support: RimSupport::ClampedRim,
+        natural_source: "up state (released from the flat state)",
+        inverted_source: "down state (mirror image of the up state)",
+    };
+    let timings = vec![("stable states".to_string(), clock.elapsed().as_secs_f64())];
+    let analysis = analyse_case(&case, search, params, timings)?;
+    Ok(DoubleShellAnalysis {
+        analysis,
+        half_travel_m: h_d,
+        flattening: shell_ref.flattening,
+        flat_energy_j: flat.energy,
+        flat_residual,
+        flat_index,
+        stable_energy_j: e_up,
+        stable_energy_asymmetry_j: (e_down - e_up).abs(),
+        pole_asymmetry_m,
     })
 }

@@ -489,11 +489,17 @@ impl<M: Material> Problem<M> {
         };
         let ip = n - 1;
         for (e, conn) in self.mesh.elements.iter().enumerate() {
-            let mut xr = [[0.0; 2]; 9];
+            // element displacement from its own stress-free reference:
+            // current position (node + nodal displacement) minus reference
+            let xr = self.mesh.reference_coordinates(e);
             let mut u = [[0.0; 2]; 9];
             for (a, &node) in conn.iter().enumerate() {
-                xr[a] = self.mesh.nodes[node];
                 u[a] = state.displacement[node];
+                if self.mesh.element_reference.is_some() {
+                    for k in 0..2 {
+                        u[a][k] += self.mesh.nodes[node][k] - xr[a][k];
+                    }
+                }
             }
             let out = q9p1::evaluate(
                 &self.material,

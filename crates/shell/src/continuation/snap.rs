@@ -6,7 +6,12 @@
 //! state). A step is rejected, and halved, when Newton fails or when the
 //! monitored scalar (the pole displacement) jumps by more than
 //! `max_monitor_step` — a silent jump to another branch. When the step
-//! falls below `min_step` the path has reached a volume limit point (no
+//! falls below `min_step`, a step over the stall point (2 to 128 times
+//! the last step, at most `max_step`, secant predictor) is tried: if it lands where the branch's
+//! pressure and pole continue smoothly, the stall was a bifurcation (a
+//! mode, often mesh-scale, whose eigenvalue crosses zero), not a volume
+//! limit, and the trace goes on ([`VolumePath::jumps`]). Otherwise the
+//! path has reached a volume limit point (no
 //! equilibrium of the branch beyond it): the snap is landed by relaxing at
 //! fixed volume `dV_limit + overshoot` ([`crate::solver::relax()`], a gradient
 //! flow from the limit state that ends on the branch the shell jumps to, as
@@ -119,6 +124,9 @@ pub struct VolumePath {
     pub stopped: Option<ShellError>,
     /// Index of the volume limit point where a trace without landing ended.
     pub limit_point: Option<usize>,
+    /// Singular points that were not volume limits (bifurcations where
+    /// `p(dV)` goes on smoothly) stepped over.
+    pub jumps: usize,
 }
 
 /// Traces from `start` (an equilibrium, at volume change 0) through the
@@ -168,6 +176,7 @@ pub fn trace_volume_legs<M: Material>(
     let mut snaps = Vec::new();
     let mut stopped = None;
     let mut limit_point = None;
+    let mut jumps = 0;
     let mut dv = 0.0;
     'legs: for (leg, &end) in legs.iter().enumerate() {
         let dir = if end >= dv { 1.0 } else { -1.0 };
@@ -240,6 +249,78 @@ pub fn trace_volume_legs<M: Material>(
                     if h >= p.min_step {
                         continue;
                     }
+                    // a singular point that is not a volume limit (a
+                    // bifurcation: e.g. a mesh-scale surface mode whose
+                    // eigenvalue crosses zero while p(dV) goes on smoothly)
+                    // stalls the bisection just before it: step over it,
+                    // accepting only a state that continues the branch
+                    // (pole and pressure close to the secant prediction)
+                    if secant && n >= 2 {
+                        // the secant over the last regular steps: the
+                        // stall's own steps are tiny and their secant is
+                        // dominated by the near-singular mode
+                        let base = (n.saturating_sub(5)..n - 1)
+                            .max_by(|&x, &y| {
+                                let d = |k: usize| (points[k].volume_change - dv).abs();
+                                d(x).total_cmp(&d(y))
+                            })
+                            .unwrap_or(n - 2);
+                        let dv_prev = points[base].volume_change;
+                        let last_step = (dv - points[n - 2].volume_change)
+                            .abs()
+                            .max(10.0 * p.min_step);
+                        let mut jumped = None;
+                        let mut jump_newton = p.newton;
+                        jump_newton.stagnation_check = false;
+                        jump_newton.max_iterations = jump_newton.max_iterations.max(30);
+                        for factor in [2.0, 8.0, 32.0, 128.0] {
+                            let mut dv_j = dv + dir * (factor * last_step).min(p.max_step);
+                            if dir * (end - dv_j) < 0.0 {
+                                dv_j = end;
+                            }
+                            let t = (dv_j - dv) / (dv - dv_prev);
+                            let guess = extrapolate(&states[base], &states[n - 1], t);
+                            let p_lin = points[n - 1].pressure
+                                + t * (points[n - 1].pressure - points[base].pressure);
+                            let m_lin = m_last + t * (m_last - points[base].monitor);
+                            let tol_p = 0.1 * (p_lin - points[n - 1].pressure).abs()
+                                + 0.01 * points[n - 1].pressure.abs();
+                            let rj =
+                                newton_with(problem, &guess, v0 + dv_j, &jump_newton, &mut linear);
+                            if std::env::var("SW_DEBUG_JUMP").is_ok() {
+                                match &rj {
+                                    Ok((s, _, _)) => eprintln!("jump {factor} dv {dv_j:e}: p {} vs {p_lin} tol {tol_p}, m {} vs {m_lin}", s.cavity_pressure, monitor(s)),
+                                    Err(e) => eprintln!("jump {factor} dv {dv_j:e}: {e}"),
+                                }
+                            }
+                            if let Ok((s, ev, info)) = rj {
+                                let m = monitor(&s);
+                                let smooth = (s.cavity_pressure - p_lin).abs() <= tol_p
+                                    && (m - m_lin).abs()
+                                        <= 0.5 * (m_lin - m_last).abs() + 0.05 * p.max_monitor_step;
+                                if smooth {
+                                    jumped = Some((s, ev, info, dv_j));
+                                    break;
+                                }
+                            }
+                        }
+                        if let Some((s, ev, info, dv_j)) = jumped {
+                            points.push(VolumePathPoint {
+                                leg,
+                                volume_change: ev.volume - v0,
+                                pressure: s.cavity_pressure,
+                                energy: ev.energy,
+                                monitor: monitor(&s),
+                                iterations: info.iterations,
+                                landed: false,
+                            });
+                            states.push(s);
+                            dv = dv_j;
+                            h = last_step;
+                            jumps += 1;
+                            continue;
+                        }
+                    }
                     if !p.land_snaps {
                         limit_point = Some(states.len() - 1);
                         break 'legs;
@@ -300,5 +381,6 @@ pub fn trace_volume_legs<M: Material>(
         snaps,
         stopped,
         limit_point,
+        jumps,
     })
 }

@@ -14,7 +14,9 @@ use serde::{Deserialize, Serialize};
 /// Nodes, Q9 connectivity, named node sets and named boundary curves.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mesh {
-    /// Reference coordinates `(R, Z)` of the nodes.
+    /// Coordinates `(R, Z)` of the nodes: the configuration displacements
+    /// are measured from, and the stress-free reference of every element
+    /// unless [`Self::element_reference`] says otherwise.
     pub nodes: Vec<[f64; 2]>,
     /// Q9 connectivity.
     pub elements: Vec<[usize; 9]>,
@@ -22,6 +24,13 @@ pub struct Mesh {
     pub node_sets: BTreeMap<String, Vec<usize>>,
     /// Named boundary curves as ordered 3-node (quadratic) segments.
     pub curves: BTreeMap<String, Vec<[usize; 3]>>,
+    /// Per-element stress-free reference coordinates of the nine nodes,
+    /// when they differ from [`Self::nodes`] (a body with residual stress:
+    /// the glued double shell, spec 1.2, whose bonded nodes are shared by
+    /// elements with different stress-free shapes). `None`: every element
+    /// is stress-free at `nodes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub element_reference: Option<Vec<[[f64; 2]; 9]>>,
 }
 
 impl Mesh {
@@ -33,6 +42,14 @@ impl Mesh {
     /// Boundary curve by name (empty if absent).
     pub fn curve(&self, name: &str) -> &[[usize; 3]] {
         self.curves.get(name).map_or(&[], |v| v.as_slice())
+    }
+
+    /// Stress-free reference coordinates of the nodes of element `e`.
+    pub fn reference_coordinates(&self, e: usize) -> [[f64; 2]; 9] {
+        match &self.element_reference {
+            Some(r) => r[e],
+            None => std::array::from_fn(|a| self.nodes[self.elements[e][a]]),
+        }
     }
 
     /// Largest coordinate extent, a length scale for tolerances.

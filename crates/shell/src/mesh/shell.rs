@@ -59,7 +59,8 @@ pub mod names {
     pub const RIM_BOTTOM: &str = "rim_bottom";
     /// Outer rim edge `r = R + S`.
     pub const RIM_EDGE: &str = "rim_edge";
-    /// Inner nodes with `r <= T` (pole cap for pole control).
+    /// Inner nodes with `r <= T`, at least those of the first inner segment
+    /// (pole cap for pole control).
     pub const POLE_CAP: &str = "pole_cap";
     /// Curve: inner dome surface from the foot `(R, 0)` to the pole (cavity
     /// under the dome closed by the base plane `z = 0`).
@@ -215,10 +216,12 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
         names::RIM_EDGE.into(),
         (0..nj).map(|j| id(ni - 1, j)).collect(),
     );
+    // at least the first inner segment, so the cap is a surface patch
+    let cap_radius = (t * (1.0 + 1e-12)).max(abscissa[2]);
     sets.insert(
         names::POLE_CAP.into(),
         (0..=dome_end)
-            .filter(|&i| abscissa[i] <= t * (1.0 + 1e-12))
+            .filter(|&i| abscissa[i] <= cap_radius)
             .map(|i| id(i, 0))
             .collect(),
     );
@@ -239,6 +242,7 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
         elements,
         node_sets: sets,
         curves,
+        element_reference: None,
     })
 }
 

@@ -71,5 +71,6 @@ pub fn spherical_shell_quarter(
         elements,
         node_sets,
         curves,
+        element_reference: None,
     })
 }

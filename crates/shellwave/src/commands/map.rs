@@ -1,9 +1,11 @@
-//! `shellwave map`: bistability and energy maps of single shells over a grid
-//! of geometries (spec section 6, items 2 and 6).
+//! `shellwave map`: bistability and energy maps of single or double shells
+//! over a grid of geometries (spec section 6, items 2, 4 and 6).
 //!
 //! Each grid point is one finite-element analysis
-//! ([`shell::analyse_single`], without the minimum energy path and without
-//! classifying every path point). The points run in parallel through the
+//! ([`shell::analyse_single`], or [`shell::analysis::analyse_double`] with
+//! `--kind double`, whose T axis is the total thickness `T_total = 2 T`),
+//! without the minimum energy path and without classifying every path
+//! point. The points run in parallel through the
 //! resumable sweep runner ([`crate::sweep`]): each finished point is
 //! appended to `DIR/map.csv` at once, and a re-run computes only the points
 //! not in the file yet. A point whose geometry is impossible (the offset
@@ -22,8 +24,10 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde::{Deserialize, Serialize};
+use shell::analysis::analyse_double;
 use shell::mesh::shell::ShellMeshParams;
 use shell::profile::ShellProfile;
+use shell::shells::{DoubleShell, DoubleShellParams};
 use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
 use units::Dimension;
 
@@ -39,7 +43,8 @@ const SHOWN_FAILURES: usize = 5;
 /// Arguments of `shellwave map`.
 #[derive(Debug, Args)]
 pub struct MapArgs {
-    /// What to map: `single` (single shells); `double` is not supported yet
+    /// What to map: `single` (single shells) or `double` (glued double
+    /// shells; the T axis is then the total thickness 2T)
     #[arg(long, default_value = "single", value_name = "KIND")]
     pub kind: String,
     /// Grid of dome heights as ratios H/R, START:END:COUNT (e.g. 0.39:0.78:10)
@@ -75,9 +80,11 @@ pub struct MapArgs {
     /// Shear modulus mu
     #[arg(long, default_value = "83kPa", allow_hyphen_values = true)]
     pub mu: String,
-    /// Mesh: elements along the meridian and through the thickness
-    #[arg(long, default_value = "32,4", value_name = "N_ALONG,N_THROUGH")]
-    pub mesh: String,
+    /// Mesh: elements along the meridian and through the thickness (of each
+    /// half of a double shell), optionally the grading [default: 32,4 for
+    /// single shells (grading 0.5), 32,4,0 for double shells]
+    #[arg(long, value_name = "N_ALONG,N_THROUGH[,GRADING]")]
+    pub mesh: Option<String>,
     /// Output folder (map.csv, map.json, map_*.png|svg); an existing map.csv is resumed
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -112,7 +119,7 @@ pub struct MapRecord {
     /// Dome height H (m).
     #[serde(rename = "H_m")]
     pub h_m: f64,
-    /// Wall thickness T (m).
+    /// Wall thickness T (m; double shells: the total thickness 2T).
     #[serde(rename = "T_m")]
     pub t_m: f64,
     /// Dome base radius R (m).
@@ -175,9 +182,45 @@ impl MapRecord {
     }
 }
 
+/// Which shells a map is of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapKind {
+    /// Single shells; T is the wall thickness.
+    Single,
+    /// Double shells (spec 1.2); T is the total thickness `2 T`.
+    Double,
+}
+
+impl MapKind {
+    /// Name in keys and summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Single => "single",
+            Self::Double => "double",
+        }
+    }
+    /// Plot titles.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Single => "single shells",
+            Self::Double => "double shells, T = total thickness",
+        }
+    }
+    /// Ratio of the map's T to the thickness of one shell body.
+    pub fn thickness_factor(self) -> f64 {
+        match self {
+            Self::Single => 1.0,
+            Self::Double => 2.0,
+        }
+    }
+}
+
 /// Settings shared by every point of a map.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct MapSettings {
+    /// Single or double shells.
+    pub kind: MapKind,
     /// R (m).
     pub radius_m: f64,
     /// S (m).
@@ -205,10 +248,23 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
         RimSupport::ClampedRim => "clamped_rim",
         RimSupport::OuterEdgeClamped => "outer_edge_clamped",
     };
-    format!(
-        "single|H={}|T={}|R={}|S={}|mu={}|mesh={}x{}|{support}",
-        p.h, p.t, s.radius_m, s.rim_m, s.shear_modulus_pa, s.mesh.n_along, s.mesh.n_through
-    )
+    match s.kind {
+        MapKind::Single => format!(
+            "single|H={}|T={}|R={}|S={}|mu={}|mesh={}x{}|{support}",
+            p.h, p.t, s.radius_m, s.rim_m, s.shear_modulus_pa, s.mesh.n_along, s.mesh.n_through
+        ),
+        MapKind::Double => format!(
+            "double|H={}|T_total={}|R={}|S={}|mu={}|mesh={}x{}x{}|{support}",
+            p.h,
+            p.t,
+            s.radius_m,
+            s.rim_m,
+            s.shear_modulus_pa,
+            s.mesh.n_along,
+            s.mesh.n_through,
+            s.mesh.grading
+        ),
+    }
 }
 
 /// A finite value, or none.
@@ -246,7 +302,8 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
         wall_s: 0.0,
         message: String::new(),
     };
-    let profile = match ShellProfile::new(s.radius_m, p.h, p.t, s.rim_m) {
+    let half = p.t / s.kind.thickness_factor();
+    let profile = match ShellProfile::new(s.radius_m, p.h, half, s.rim_m) {
         Ok(pr) => pr,
         Err(e) => {
             rec.status = MapStatus::InvalidGeometry;
@@ -255,21 +312,31 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
             return rec;
         }
     };
+    let params = AnalysisParams {
+        mep: false,
+        classify_path: false,
+        ..Default::default()
+    };
     let run = || -> Result<shell::ShellAnalysis, shell::ShellError> {
-        let shell = SingleShell::new(SingleShellParams {
-            profile,
-            shear_modulus: s.shear_modulus_pa,
-            mesh: s.mesh,
-            support: s.support,
-        })?;
-        analyse_single(
-            &shell,
-            &AnalysisParams {
-                mep: false,
-                classify_path: false,
-                ..Default::default()
-            },
-        )
+        match s.kind {
+            MapKind::Single => {
+                let shell = SingleShell::new(SingleShellParams {
+                    profile,
+                    shear_modulus: s.shear_modulus_pa,
+                    mesh: s.mesh,
+                    support: s.support,
+                })?;
+                analyse_single(&shell, &params)
+            }
+            MapKind::Double => {
+                let mut shell = DoubleShell::new(DoubleShellParams {
+                    profile,
+                    shear_modulus: s.shear_modulus_pa,
+                    mesh: s.mesh,
+                })?;
+                analyse_double(&mut shell, &params).map(|d| d.analysis)
+            }
+        }
     };
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
         Ok(Ok(a)) => {
@@ -416,23 +483,24 @@ pub struct MapPlan {
 
 /// Checks the arguments and builds the grid.
 pub fn plan(args: &MapArgs) -> Result<MapPlan> {
-    match args.kind.trim().to_ascii_lowercase().as_str() {
-        "single" => {}
-        "double" => {
-            bail!("--kind double: maps of double shells are not yet supported (use --kind single)")
-        }
-        other => {
-            bail!("--kind '{other}' is unknown (expected 'single'; 'double' is not yet supported)")
-        }
-    }
+    let kind = match args.kind.trim().to_ascii_lowercase().as_str() {
+        "single" => MapKind::Single,
+        "double" => MapKind::Double,
+        other => bail!("--kind '{other}' is unknown (expected 'single' or 'double')"),
+    };
     let radius_m = parse_positive("--r", &args.r, Dimension::Length, false)?;
     let rim_m = parse_positive("--s", &args.s, Dimension::Length, true)?;
     let shear_modulus_pa = parse_positive("--mu", &args.mu, Dimension::Pressure, false)?;
-    let mesh = parse_mesh(&args.mesh)?;
+    let mesh = match (&args.mesh, kind) {
+        (Some(m), _) => parse_mesh(m)?,
+        (None, MapKind::Single) => ShellMeshParams::default(),
+        (None, MapKind::Double) => DoubleShellParams::default().mesh,
+    };
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
     }
     let settings = MapSettings {
+        kind,
         radius_m,
         rim_m,
         shear_modulus_pa,
@@ -611,12 +679,13 @@ pub fn run(args: MapArgs) -> Result<()> {
         settings.mesh.n_along,
         settings.mesh.n_through
     );
-    let files = shell_maps::draw_maps(&records, plan.axes, &note, &args.out)
+    let files = shell_maps::draw_maps(&records, plan.axes, settings.kind, &note, &args.out)
         .context("cannot draw the maps (map.csv is kept; re-run to draw them)")?;
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let point_wall: f64 = records.iter().map(|r| r.wall_s).sum();
     let summary = serde_json::json!({
-        "kind": "single",
+        "kind": settings.kind.name(),
+        "thickness_axis": match settings.kind { MapKind::Single => "wall thickness T", MapKind::Double => "total thickness T_total = 2 T" },
         "axes": match plan.axes { MapAxes::Ratio => "ratio", MapAxes::Millimetres => "length" },
         "h": plan.h,
         "t": plan.t,
@@ -647,7 +716,11 @@ pub fn run(args: MapArgs) -> Result<()> {
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
-        println!("map of single shells ({note}, {})", plan.settings.support);
+        println!(
+            "map of {} ({note}, {})",
+            settings.kind.label(),
+            plan.settings.support
+        );
         println!(
             "  {} points: {} computed, {} reused from {}",
             info.total,

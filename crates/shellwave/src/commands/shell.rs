@@ -21,9 +21,11 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use plot::{render, Figure, Series};
 use serde::Serialize;
+use shell::analysis::analyse_double;
 use shell::analysis::{LandscapePoint, ShellAnalysis};
 use shell::mesh::shell::ShellMeshParams;
 use shell::profile::ShellProfile;
+use shell::shells::{DoubleShell, DoubleShellParams};
 use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
 use units::Dimension;
 
@@ -32,7 +34,8 @@ use units::Dimension;
 pub enum Kind {
     /// a single shell (spec 1.1)
     Single,
-    /// a glued, prestressed double shell (spec 1.2; not available yet)
+    /// a glued, prestressed double shell (spec 1.2): two single shells of
+    /// the given R, H, T, S pressed flat, glued and released
     Double,
     /// a thick sphere under internal volume control (verification, spec 7)
     Sphere,
@@ -94,6 +97,10 @@ pub struct ShellArgs {
     /// sphere: largest volume change of the whole cavity
     #[arg(long)]
     pub dv_max: Option<String>,
+    /// mass of the shell for the array model, written into the landscapes'
+    /// metadata (`# mass_kg`), e.g. 30g
+    #[arg(long, allow_hyphen_values = true)]
+    pub mass: Option<String>,
     /// output folder
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -213,10 +220,18 @@ pub struct ShellSummary {
     pub notes: Vec<String>,
     /// files written
     pub files: Vec<String>,
+    /// double shells: H_d, residual stress, the flat state
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub double: Option<DoubleSummary>,
 }
 
-fn landscape_meta(args_line: &str, a: &ShellAnalysis, which: &str) -> Vec<(String, String)> {
-    vec![
+fn landscape_meta(
+    args_line: &str,
+    a: &ShellAnalysis,
+    which: &str,
+    mass: Option<f64>,
+) -> Vec<(String, String)> {
+    let mut meta = vec![
         ("source".into(), format!("shellwave FE, {which}")),
         ("command".into(), args_line.to_string()),
         ("support".into(), a.support.to_string()),
@@ -226,7 +241,22 @@ fn landscape_meta(args_line: &str, a: &ShellAnalysis, which: &str) -> Vec<(Strin
              from the cavity; p_Pa = cavity pressure (0 on the minimum energy path)"
                 .into(),
         ),
-    ]
+    ];
+    if let Some(m) = mass {
+        meta.push(("mass_kg".into(), format!("{m}")));
+    }
+    meta
+}
+
+fn mass(args: &ShellArgs) -> Result<Option<f64>> {
+    let Some(text) = &args.mass else {
+        return Ok(None);
+    };
+    let v = units::parse(text, Dimension::Mass).context("--mass")?;
+    if !(v.is_finite() && v > 0.0) {
+        bail!("--mass = {text} must be a positive mass");
+    }
+    Ok(Some(v))
 }
 
 fn write_landscape(
@@ -460,6 +490,74 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     )
     .context("the shell analysis failed")?;
     let wall_s = t0.elapsed().as_secs_f64();
+    report(
+        args,
+        Report {
+            kind: "single",
+            profile,
+            mu,
+            mesh,
+            analysis: &a,
+            wall_s,
+            arc_length: Some(&shell),
+            double: None,
+        },
+    )
+}
+
+/// What [`report`] writes and prints.
+struct Report<'a> {
+    kind: &'static str,
+    profile: ShellProfile,
+    mu: f64,
+    mesh: ShellMeshParams,
+    analysis: &'a ShellAnalysis,
+    wall_s: f64,
+    /// the single shell, for `--arc-length`
+    arc_length: Option<&'a SingleShell>,
+    /// double-shell extras
+    double: Option<DoubleSummary>,
+}
+
+/// Double-shell results beyond those of a single shell.
+#[derive(Debug, Clone, Serialize)]
+pub struct DoubleSummary {
+    /// total thickness 2 T (m)
+    pub total_thickness_m: f64,
+    /// H_d: half the pole travel between the stable states (mm)
+    pub half_travel_mm: f64,
+    /// residual-stress energy of the stable states (J)
+    #[serde(rename = "residual_stress_energy_J")]
+    pub residual_stress_energy_j: f64,
+    /// strain energy of the glued flat state (J)
+    #[serde(rename = "flat_energy_J")]
+    pub flat_energy_j: f64,
+    /// normalised residual of the flat state (an equilibrium by construction)
+    pub flat_residual: f64,
+    /// negative eigenvalues of the flat state (pressure control)
+    pub flat_index: usize,
+    /// |U(down) - U(up)| (J)
+    #[serde(rename = "stable_energy_asymmetry_J")]
+    pub stable_energy_asymmetry_j: f64,
+    /// |pole(down) + pole(up)| (m)
+    pub pole_asymmetry_m: f64,
+    /// flattening load steps and Newton iterations
+    pub flattening_steps: usize,
+    /// flattening Newton iterations
+    pub flattening_newton_iterations: usize,
+}
+
+fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
+    let Report {
+        kind,
+        profile,
+        mu,
+        mesh,
+        analysis: a,
+        wall_s,
+        arc_length,
+        double,
+    } = r;
     let natural_u = a.stationary.first().map_or(0.0, |s| s.energy_j);
     let inverted_u = a
         .stationary
@@ -475,42 +573,53 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     let mut files = Vec::new();
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let line = std::env::args().collect::<Vec<_>>().join(" ");
-        write_path_csv(&dir.join("path.csv"), &a)?;
+        // the command as a user would type it (the binary's own path dropped)
+        let line = std::iter::once("shellwave".to_string())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>()
+            .join(" ");
+        write_path_csv(&dir.join("path.csv"), a)?;
         files.push(dir.join("path.csv").display().to_string());
-        write_stationary(&dir.join("stationary.csv"), &a)?;
+        write_stationary(&dir.join("stationary.csv"), a)?;
         files.push(dir.join("stationary.csv").display().to_string());
         if !a.mep.is_empty() {
             write_landscape(
                 &dir.join("landscape.csv"),
-                &a,
+                a,
                 &a.mep,
-                landscape_meta(&line, &a, "minimum energy path"),
+                landscape_meta(&line, a, "minimum energy path", mass(args)?),
             )?;
             files.push(dir.join("landscape.csv").display().to_string());
         }
         if !a.landscape.is_empty() {
             write_landscape(
                 &dir.join("landscape_loaded.csv"),
-                &a,
+                a,
                 &a.landscape,
                 landscape_meta(
                     &line,
-                    &a,
+                    a,
                     "pressure-loaded path, snap bridged by a straight line",
+                    mass(args)?,
                 ),
             )?;
             files.push(dir.join("landscape_loaded.csv").display().to_string());
         }
         if args.arc_length {
-            write_arc_length(dir, &shell, &mut files, !args.json)?;
+            match arc_length {
+                Some(shell) => write_arc_length(dir, shell, &mut files, !args.json)?,
+                None => eprintln!("--arc-length is only available for single shells; skipped"),
+            }
         }
-        plots(dir, &a, &mut files)?;
-        crate::output::write_json(&a, &dir.join("analysis.json"))?;
+        plots(dir, a, &mut files)?;
+        crate::output::write_json(
+            &serde_json::json!({ "analysis": a, "double": double }),
+            &dir.join("analysis.json"),
+        )?;
         files.push(dir.join("analysis.json").display().to_string());
     }
     let summary = ShellSummary {
-        kind: "single",
+        kind,
         support: a.support.to_string(),
         geometry: profile,
         mu_pa: mu,
@@ -531,6 +640,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         wall_s,
         notes: a.notes.clone(),
         files,
+        double: double.clone(),
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -538,6 +648,19 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         let mj = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{:.4} mJ", v * 1e3));
         let pa = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.1} Pa"));
         println!("bistable: {}", a.bistable);
+        if let Some(d) = &double {
+            println!(
+                "double shell: H_d = {:.4} mm, residual-stress energy of the stable states {:.4} \
+                 mJ (|U_down - U_up| = {:.1e} J), flat state U = {:.4} mJ, residual {:.1e}, \
+                 index {}",
+                d.half_travel_mm,
+                d.residual_stress_energy_j * 1e3,
+                d.stable_energy_asymmetry_j,
+                d.flat_energy_j * 1e3,
+                d.flat_residual,
+                d.flat_index
+            );
+        }
         println!(
             "stable states (pole, mm): {:?}",
             summary
@@ -602,6 +725,81 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+fn run_double(args: &ShellArgs) -> Result<()> {
+    if args.support != Support::ClampedRim {
+        bail!("double shells are analysed with the rim clamped (spec 1.2); drop --support");
+    }
+    let profile = ShellProfile::new(
+        length(&args.r, "r")?,
+        length(&args.h, "h")?,
+        length(&args.t, "t")?,
+        length(&args.s, "s")?,
+    )
+    .context("invalid geometry of the single shells the double shell is made of")?;
+    let mu = pressure(&args.mu, "mu")?;
+    let mesh = match &args.mesh {
+        Some(m) => parse_mesh(m)?,
+        None => DoubleShellParams::default().mesh,
+    };
+    let mut shell = DoubleShell::new(DoubleShellParams {
+        profile,
+        shear_modulus: mu,
+        mesh,
+    })
+    .context("cannot set up the double shell (flattening and gluing)")?;
+    if !args.json {
+        eprintln!(
+            "double shell of two R = {:.2} mm, H = {:.2} mm, T = {:.2} mm, S = {:.2} mm halves \
+             (T_total = {:.2} mm), mu = {:.1} kPa; mesh {}x{} per half ({} unknowns); rim clamped",
+            profile.radius * 1e3,
+            profile.height * 1e3,
+            profile.thickness * 1e3,
+            profile.rim * 1e3,
+            2.0 * profile.thickness * 1e3,
+            mu * 1e-3,
+            mesh.n_along,
+            mesh.n_through,
+            shell.problem.unknowns(),
+        );
+    }
+    let t0 = Instant::now();
+    let d = analyse_double(
+        &mut shell,
+        &AnalysisParams {
+            mep: !args.no_mep,
+            classify_path: !args.no_classify,
+            ..AnalysisParams::default()
+        },
+    )
+    .context("the double-shell analysis failed")?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let extra = DoubleSummary {
+        total_thickness_m: 2.0 * profile.thickness,
+        half_travel_mm: d.half_travel_m * 1e3,
+        residual_stress_energy_j: d.stable_energy_j,
+        flat_energy_j: d.flat_energy_j,
+        flat_residual: d.flat_residual,
+        flat_index: d.flat_index,
+        stable_energy_asymmetry_j: d.stable_energy_asymmetry_j,
+        pole_asymmetry_m: d.pole_asymmetry_m,
+        flattening_steps: d.flattening.steps,
+        flattening_newton_iterations: d.flattening.newton_iterations,
+    };
+    report(
+        args,
+        Report {
+            kind: "double",
+            profile,
+            mu,
+            mesh,
+            analysis: &d.analysis,
+            wall_s,
+            arc_length: None,
+            double: Some(extra),
+        },
+    )
 }
 
 fn run_sphere(args: &ShellArgs) -> Result<()> {
@@ -700,12 +898,11 @@ fn run_sphere(args: &ShellArgs) -> Result<()> {
 
 /// Runs the command.
 pub fn run(args: ShellArgs) -> Result<()> {
+    // bad flags fail before any long computation
+    mass(&args)?;
     match args.kind {
         Kind::Single => run_single(&args),
         Kind::Sphere => run_sphere(&args),
-        Kind::Double => bail!(
-            "--kind double is not available yet: the double shell is the next FE issue \
-             (single shells and the sphere are)"
-        ),
+        Kind::Double => run_double(&args),
     }
 }

@@ -118,7 +118,7 @@ fn map_args(out: PathBuf, ratios: bool) -> MapArgs {
         r: "25.4mm".into(),
         s: "20mm".into(),
         mu: "83kPa".into(),
-        mesh: "32,4".into(),
+        mesh: None,
         out,
         threads: None,
         retry_failed: false,

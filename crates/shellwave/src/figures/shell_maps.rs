@@ -18,7 +18,7 @@ use anyhow::{bail, Result};
 use plot::{Figure, Heatmap, Legend, Series};
 use serde::{Deserialize, Serialize};
 
-use crate::commands::map::{MapRecord, MapStatus};
+use crate::commands::map::{MapKind, MapRecord, MapStatus};
 
 /// Units of the map axes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -150,14 +150,16 @@ const SHADE_LABEL: &str =
 pub fn draw_maps(
     records: &[MapRecord],
     axes: MapAxes,
+    kind: MapKind,
     note: &str,
     out: &Path,
 ) -> Result<Vec<PathBuf>> {
+    let what = kind.label();
     let grid = Grid::new(records, axes)?;
     let (xl, yl) = axes.labels();
     let mut files = Vec::new();
     let release = Heatmap::new(
-        format!("Energy release U_r/(mu R H T), single shells ({note})"),
+        format!("Energy release U_r/(mu R H T), {what} ({note})"),
         xl,
         yl,
         grid.x.clone(),
@@ -168,7 +170,7 @@ pub fn draw_maps(
     .colorbar_label("U_r / (mu R H T)");
     files.extend(plot::render_heatmap(&release, &out.join("map_release"))?);
     let barrier = Heatmap::new(
-        format!("Energy barrier U_b/(mu R H T), single shells ({note})"),
+        format!("Energy barrier U_b/(mu R H T), {what} ({note})"),
         xl,
         yl,
         grid.x.clone(),
@@ -179,7 +181,7 @@ pub fn draw_maps(
     .colorbar_label("U_b / (mu R H T)");
     files.extend(plot::render_heatmap(&barrier, &out.join("map_barrier"))?);
     files.extend(plot::render(
-        &bistability(records, axes, &grid, note),
+        &bistability(records, axes, kind, &grid, note),
         &out.join("map_bistability"),
     )?);
     Ok(files)
@@ -190,13 +192,19 @@ type Pick = fn(&MapRecord) -> bool;
 
 /// The categorical map: one marker colour per outcome, and the
 /// self-intersection limit.
-fn bistability(records: &[MapRecord], axes: MapAxes, grid: &Grid<'_>, note: &str) -> Figure {
+fn bistability(
+    records: &[MapRecord],
+    axes: MapAxes,
+    kind: MapKind,
+    grid: &Grid<'_>,
+    note: &str,
+) -> Figure {
     let (xl, yl) = axes.labels();
     let (x0, x1) = Grid::span(&grid.x);
     let (y0, y1) = Grid::span(&grid.y);
     // room above the grid for the legend
     let y_top = y1 + 0.4 * (y1 - y0);
-    let mut fig = Figure::new(format!("Bistability of single shells ({note})"), xl, yl)
+    let mut fig = Figure::new(format!("Bistability of {} ({note})", kind.label()), xl, yl)
         .x_range(x0, x1)
         .y_range(y0, y_top)
         .legend(Legend::UpperLeft);
@@ -232,12 +240,13 @@ fn bistability(records: &[MapRecord], axes: MapAxes, grid: &Grid<'_>, note: &str
             .map(|i| x0 + (x1 - x0) * i as f64 / n as f64)
             .filter(|&x| x > 0.0)
             .collect();
-        let ys: Vec<f64> = xs.iter().map(|&x| axes.limit(x, r_m)).collect();
-        fig.push(
-            Series::line("T = R^2/(6H) (self-intersection)", xs, ys)
-                .color(6)
-                .dashed(),
-        );
+        let f = kind.thickness_factor();
+        let ys: Vec<f64> = xs.iter().map(|&x| f * axes.limit(x, r_m)).collect();
+        let label = match kind {
+            MapKind::Single => "T = R^2/(6H) (self-intersection)",
+            MapKind::Double => "T_total = 2 R^2/(6H) (self-intersection)",
+        };
+        fig.push(Series::line(label, xs, ys).color(6).dashed());
     }
     fig.caption(format!(
         "{} of {} points.",
