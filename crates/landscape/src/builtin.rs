@@ -1,7 +1,22 @@
 //! Built-in landscapes, named `builtin:NAME` on the command line.
 //!
-//! Until the FE crate produces the double-shell tables, the study's array
-//! shell is represented by an **analytic stand-in**: a quartic with
+//! **FE built-ins** (the defaults): tables computed by the project's own
+//! finite elements (`shellwave shell --kind double`), stored under
+//! `data/landscapes/` with the exact command in each file's `# command:`
+//! line (and in `data/README.md`): the minimum energy path of the double
+//! shell between its two stable states, continued past both along the
+//! volume-controlled branches. `paper-double` is the study's array shell
+//! (R = 25.4, H = 15, T = 2 mm per half, T_total = 4 mm, S = 20 mm,
+//! mu = 83 kPa, m = 30 g); `double-h12.5-t3`, `double-h15-t4` (=
+//! `paper-double`) are two of the three geometries of the continuum
+//! comparison; the third, H = 17.5 mm, T_total = 5 mm, has no FE table yet
+//! (its double-shell analysis stalls before the saddle on every mesh tried,
+//! docs/fe.md) and stays the analytic `standin-h17.5-t5`. The minimum energy path, not the study's
+//! pressure-loaded path, because it is continuous and monotone over the
+//! whole travel with its maximum at the true saddle (spec 3.3).
+//!
+//! **Analytic stand-ins** (used until the FE tables existed, kept by name):
+//! the study's array shell as a quartic with
 //! `k_s = 250 N/m`, `H = 15 mm`, `a = 1.1e-3 m^2`, `m = 30 g`. Its numbers
 //! are plausible for the study's shell (barrier `k_s H^2/4 = 14 mJ`, about
 //! `0.1 mu R H T_total`; `a` about half the tube area) but are NOT FE
@@ -10,13 +25,42 @@
 //! continuum comparison scale the barrier like `mu R H T_total`:
 //! `k_s = 250 N/m (T_total / 4 mm)(15 mm / H)`.
 
-use crate::{Biased, Interpolation, Landscape, LandscapeError, Law, Polarity, Quartic};
+use crate::{Biased, Interpolation, Landscape, LandscapeError, Law, Polarity, Quartic, TableData};
 
 /// Name of the default landscape of the array model.
-pub const DEFAULT: &str = "paper-standin";
+pub const DEFAULT: &str = "paper-double";
+
+/// The FE tables: `(name, CSV text)` (the text of `data/landscapes/*.csv`,
+/// each with the command that produced it in its `# command:` line).
+pub const FE_TABLES: &[(&str, &str)] = &[
+    (
+        "paper-double",
+        include_str!("../../../data/landscapes/double-h15-t4.csv"),
+    ),
+    (
+        "double-h15-t4",
+        include_str!("../../../data/landscapes/double-h15-t4.csv"),
+    ),
+    (
+        "double-h12.5-t3",
+        include_str!("../../../data/landscapes/double-h12.5-t3.csv"),
+    ),
+];
 
 /// `(name, description)` of every built-in.
 pub const NAMES: &[(&str, &str)] = &[
+    (
+        "paper-double",
+        "FE double shell of the study's array (R=25.4, H=15, T=2 mm per half, S=20 mm, mu=83 kPa, m=30 g): minimum energy path",
+    ),
+    (
+        "double-h12.5-t3",
+        "FE double shell H = 12.5 mm, T_total = 3 mm (R=25.4, S=20 mm, mu=83 kPa, m=30 g): minimum energy path",
+    ),
+    (
+        "double-h15-t4",
+        "FE double shell H = 15 mm, T_total = 4 mm (= paper-double)",
+    ),
     (
         "paper-standin",
         "analytic stand-in for the study's double shell: quartic ks=250 N/m, H=15 mm, a=1.1e-3 m2, m=30 g",
@@ -48,13 +92,22 @@ fn paper_quartic() -> Result<Quartic, LandscapeError> {
 pub const ALIASES: &[(&str, &str)] = &[("default", DEFAULT), ("tunable", "tunable-standin")];
 
 /// Look up a built-in by name (or alias).
-pub fn lookup(name: &str, _interpolation: Interpolation) -> Result<Landscape, LandscapeError> {
+pub fn lookup(name: &str, interpolation: Interpolation) -> Result<Landscape, LandscapeError> {
     let name = ALIASES
         .iter()
         .find(|a| a.0 == name)
         .map(|a| a.1)
         .unwrap_or(name);
     let label = format!("builtin:{name}");
+    if let Some((_, text)) = FE_TABLES.iter().find(|t| t.0 == name) {
+        let data = TableData::from_csv_str(text, &label)?;
+        let land = Landscape::from_table(data, interpolation, &label)?;
+        return if land.mass.is_some() {
+            Ok(land)
+        } else {
+            land.with_mass(0.03)
+        };
+    }
     let land = match name {
         "paper-standin" | "standin-h15-t4" => {
             Landscape::new(Law::Quartic(paper_quartic()?), label)?
@@ -95,11 +148,36 @@ mod tests {
     use super::*;
 
     #[test]
+    fn fe_double_shell_is_bistable_and_symmetric() {
+        let l = lookup("paper-double", Interpolation::Spline).unwrap();
+        assert!(!l.stand_in);
+        // H_d of the FE double shell (14.58 mm on its 32 x 4 mesh)
+        let h = l.half_travel();
+        assert!((h - 0.01458).abs() < 2e-4, "H = {h}");
+        // equal minima (mirror images), a barrier of some tens of mJ
+        assert!(l.energy_difference().abs() < 1e-3 * l.barrier_energy());
+        assert!(l.barrier_energy() > 0.01 && l.barrier_energy() < 0.05);
+        // the barrier sits between the minima, swept volume grows with u
+        let (a, b) = l.stable_states();
+        assert!(l.barrier_position() > a && l.barrier_position() < b);
+        assert!(l.swept_volume(b) > l.swept_volume(a));
+        assert_eq!(
+            lookup("default", Interpolation::Spline).unwrap().label,
+            "builtin:paper-double"
+        );
+    }
+
+    #[test]
     fn every_listed_builtin_loads() {
         for (name, _) in NAMES {
             let l = lookup(name, Interpolation::Spline).unwrap();
-            assert!(l.stand_in);
-            assert_eq!(l.mass, Some(0.03));
+            // FE tables are not stand-ins; the analytic ones are
+            assert_eq!(
+                l.stand_in,
+                !FE_TABLES.iter().any(|t| t.0 == *name),
+                "{name}"
+            );
+            assert_eq!(l.mass, Some(0.03), "{name}");
         }
         assert!(lookup(DEFAULT, Interpolation::Spline).is_ok());
         for (alias, target) in ALIASES {

@@ -313,9 +313,13 @@ fn unstable_mode<M: crate::material::Material>(
             }
         }
     }
-    let mut probe = problem.reference_state();
-    probe.displacement.clone_from(&mode);
-    let dw = pole(&probe);
+    // pole change per unit of the mode (the monitor may carry an offset)
+    let mut probe = state.clone();
+    for (p, m) in probe.displacement.iter_mut().zip(&mode) {
+        p[0] += m[0];
+        p[1] += m[1];
+    }
+    let dw = pole(&probe) - pole(state);
     if dw.abs() < f64::MIN_POSITIVE {
         return None;
     }
@@ -1234,8 +1238,11 @@ pub(crate) fn analyse_case(
             let guess = lerp(&b.path.states[i0], &b.path.states[i], t);
             // from the interpolated state, else from the nearer end
             let near = if t < 0.5 { i0 } else { i };
+            let mut lm = params.newton;
+            lm.levenberg_marquardt = true;
             let refined = newton(&pressure_problem, &guess, 0.0, &params.newton)
-                .or_else(|_| newton(&pressure_problem, &b.path.states[near], 0.0, &params.newton));
+                .or_else(|_| newton(&pressure_problem, &guess, 0.0, &lm))
+                .or_else(|_| newton(&pressure_problem, &b.path.states[near], 0.0, &lm));
             match refined {
                 Ok((s, _, info)) => {
                     newton_iterations += info.iterations;
@@ -1349,6 +1356,9 @@ pub(crate) fn analyse_case(
     // 7. minimum energy path: relaxation at p = 0 from the lowest saddle
     // nudged both ways along the branch it was found on
     let mut mep = Vec::new();
+    // the states the two halves of the minimum energy path end at
+    // (natural side, inverted side)
+    let mut mep_ends: (Option<State>, Option<State>) = (None, None);
     if params.mep {
         if let Some((si, _)) = &saddle {
             if let Some((ss, _, a, b)) = saddle_states.iter().find(|(_, k, _, _)| k == si) {
@@ -1396,7 +1406,7 @@ pub(crate) fn analyse_case(
                                 r.rejections,
                                 monitor(&r.state) * 1e3
                             ));
-                            halves.push(r.points);
+                            halves.push((r.points, r.state));
                         }
                         Err(e) => notes.push(format!("MEP descent failed: {e}")),
                     }
@@ -1408,15 +1418,38 @@ pub(crate) fn analyse_case(
                         dv_m3: sst.dv_m3,
                         p_pa: 0.0,
                     });
-                }
-                for half in halves {
-                    for p in half {
-                        mep.push(LandscapePoint {
+                    for (half, end) in halves {
+                        // keep the points that move the pole monotonically
+                        // away from the saddle (the descent may wander back
+                        // and forth along soft modes near the minimum), up
+                        // to the pole of the state the descent ends at,
+                        // then that state (an overshoot past it is dropped:
+                        // the continuation beyond starts from that state)
+                        let Some(last) = half.last().copied() else {
+                            continue;
+                        };
+                        let dir = (last.monitor - sst.u_pole_m).signum();
+                        let mut reached = sst.u_pole_m;
+                        let point = |p: &crate::solver::RelaxPoint| LandscapePoint {
                             u_pole_m: p.monitor,
                             energy_j: p.energy,
                             dv_m3: p.volume - v_ref,
                             p_pa: 0.0,
-                        });
+                        };
+                        for p in &half {
+                            let ahead = (p.monitor - reached) * dir > 1e-9 * h;
+                            let before_end = (last.monitor - p.monitor) * dir > 1e-9 * h;
+                            if ahead && before_end {
+                                reached = p.monitor;
+                                mep.push(point(p));
+                            }
+                        }
+                        mep.push(point(&last));
+                        if dir > 0.0 {
+                            mep_ends.0 = Some(end);
+                        } else {
+                            mep_ends.1 = Some(end);
+                        }
                     }
                 }
                 mep.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
@@ -1457,14 +1490,60 @@ pub(crate) fn analyse_case(
                 .collect()
         })
         .unwrap_or_default();
-    for l in [&mut landscape, &mut mep] {
-        if l.is_empty() {
-            continue;
-        }
+    if !landscape.is_empty() {
         let mut ext = beyond_natural.clone();
-        ext.append(l);
+        ext.append(&mut landscape);
         ext.extend(beyond_inverted.iter().copied());
-        *l = ext;
+        landscape = ext;
+    }
+    // the minimum energy path continues from the states its halves end at
+    // (where the descent settles: the stationary minima, or, when those
+    // carry a mesh-scale negative mode, a nearby lower equilibrium; the
+    // branches of the stationary states would then not join the path
+    // continuously), by a short volume-controlled trace beyond each
+    if !mep.is_empty() {
+        let mut sp = snap;
+        sp.land_snaps = false;
+        let reach = 0.05 * v_ref.abs();
+        let beyond = |end: &Option<State>, dir: f64| -> Vec<LandscapePoint> {
+            let Some(end) = end else { return Vec::new() };
+            let offset = problem.cavity_volume(end) - v_ref;
+            match trace_volume_legs(problem, end, &[dir * reach], &sp, monitor) {
+                Ok(path) => {
+                    let n = path.limit_point.map_or(path.points.len(), |i| i + 1);
+                    (1..n)
+                        .map(|i| {
+                            let p = path.points[i];
+                            LandscapePoint {
+                                u_pole_m: p.monitor,
+                                energy_j: p.energy,
+                                dv_m3: offset + p.volume_change,
+                                p_pa: p.pressure,
+                            }
+                        })
+                        .collect()
+                }
+                Err(_) => Vec::new(),
+            }
+        };
+        let mut ext: Vec<LandscapePoint> = beyond(&mep_ends.0, 1.0);
+        if ext.is_empty() {
+            ext = beyond_natural.clone();
+        }
+        ext.reverse();
+        ext.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
+        let top = mep.first().map_or(f64::INFINITY, |p| p.u_pole_m);
+        ext.retain(|p| p.u_pole_m > top);
+        let mut below = beyond(&mep_ends.1, -1.0);
+        if below.is_empty() {
+            below = beyond_inverted.clone();
+        }
+        let bottom = mep.last().map_or(f64::NEG_INFINITY, |p| p.u_pole_m);
+        below.retain(|p| p.u_pole_m < bottom);
+        below.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
+        ext.append(&mut mep);
+        ext.extend(below);
+        mep = ext;
     }
 
     lap("extension", &mut timings);

@@ -43,9 +43,15 @@ fn default_run_is_the_published_n10_case() {
     }
     assert_eq!(v["arrival_times_s"].as_array().unwrap().len(), 10);
     assert_eq!(v["arrival_times_s"][0].as_f64().unwrap(), 0.136);
-    assert_eq!(v["stand_in"], serde_json::Value::Bool(true));
-    // the summary says it is a stand-in too
+    // the default landscape is the FE double shell, not a stand-in
+    assert_eq!(v["stand_in"], serde_json::Value::Bool(false));
     let out = shellwave(&["chain"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("builtin:paper-double"), "{text}");
+    assert!(!text.contains("stand-in"), "{text}");
+    // the stand-in is still available by name, and says so
+    let out = shellwave(&["chain", "--landscape", "builtin:paper-standin"]);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("stand-in"));
 }
@@ -291,7 +297,14 @@ fn shell_bad_input_is_refused_clearly() {
         ),
         (&["shell", "--mesh", "32,4,x"], "GRADING"),
         (&["shell", "--h", "20mm", "--t", "6mm"], "self-intersects"),
-        (&["shell", "--kind", "double"], "not available yet"),
+        (
+            &["shell", "--kind", "double", "--support", "outer-edge"],
+            "rim clamped",
+        ),
+        (
+            &["shell", "--kind", "double", "--mass", "-3g"],
+            "positive mass",
+        ),
         (&["shell", "--kind", "sphere"], "--inner-radius"),
         (
             &[

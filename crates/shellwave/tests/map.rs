@@ -192,7 +192,7 @@ fn bad_input_is_refused_with_a_clear_message() {
         (&["--h", "10 furlongs:20mm:3"], "furlongs"),
         (&["--t", "6mm:2mm:3"], "START must be below END"),
         (&["--kind", "banana"], "banana"),
-        (&["--kind", "double"], "not yet supported"),
+        (&["--kind", "double", "--mesh", "4,2"], "too coarse"),
         (
             &["--h-over-r", "0.4:-0.6:2", "--t-over-r", "0.1:0.2:2"],
             "must be positive",

@@ -50,7 +50,7 @@ pub enum TheoryError {
     /// The landscape is biased; the kink theory assumes symmetric shells.
     #[error(
         "landscape is asymmetric: energy release U(u_b) - U(u_a) = {release:e} J is more \
-         than 1e-6 of the barrier {barrier:e} J; the kink theory assumes symmetric shells \
+         than 1e-4 of the barrier {barrier:e} J; the kink theory assumes symmetric shells \
          (pass allow_asymmetric to fit the symmetric quartic anyway)"
     )]
     Asymmetric {

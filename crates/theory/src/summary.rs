@@ -8,8 +8,10 @@
 //!
 //! # Symmetry
 //! The kink theory assumes symmetric shells (`U(u_b) = U(u_a)`). A
-//! landscape whose energy release `|U(u_b) - U(u_a)|` exceeds `1e-6` of its
-//! barrier is refused with [`TheoryError::Asymmetric`] unless
+//! landscape whose energy release `|U(u_b) - U(u_a)|` exceeds `1e-4` of its
+//! barrier ([`SYMMETRY_TOLERANCE`]; FE tables of symmetric shells carry the
+//! solver's asymmetry: 9e-6 of the barrier for `builtin:paper-double`,
+//! whose two minimum-energy-path halves settle 0.2 uJ apart) is refused with [`TheoryError::Asymmetric`] unless
 //! `allow_asymmetric` is set; then the symmetric quartic is fitted anyway
 //! (the release is reported in `release_J`) and the numbers are an
 //! approximation whose quality the caller must judge.
@@ -30,7 +32,7 @@ use landscape::Landscape;
 use serde::{Deserialize, Serialize};
 
 /// Largest `|U(u_b) - U(u_a)| / barrier` accepted as symmetric.
-pub const SYMMETRY_TOLERANCE: f64 = 1e-6;
+pub const SYMMETRY_TOLERANCE: f64 = 1e-4;
 
 /// Every continuum-theory number for one landscape and tube (SI units and
 /// shells; the field names say which).

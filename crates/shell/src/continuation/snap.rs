@@ -272,6 +272,7 @@ pub fn trace_volume_legs<M: Material>(
                         let mut jumped = None;
                         let mut jump_newton = p.newton;
                         jump_newton.stagnation_check = false;
+                        jump_newton.levenberg_marquardt = true;
                         jump_newton.max_iterations = jump_newton.max_iterations.max(30);
                         for factor in [2.0, 8.0, 32.0, 128.0] {
                             let mut dv_j = dv + dir * (factor * last_step).min(p.max_step);

@@ -197,6 +197,7 @@ pub fn flatten(
     };
     let mut params = *newton_params;
     params.max_iterations = params.max_iterations.min(25);
+    params.levenberg_marquardt = true;
     let (mut lambda, mut dl) = (0.0_f64, 0.2_f64);
     let mut state = problem.reference_state();
     let mut previous: Option<(State, f64)> = None;
@@ -536,6 +537,7 @@ impl DoubleShell {
         // before they converge: no stagnation cut-off here
         params.max_iterations = params.max_iterations.max(60);
         params.stagnation_check = false;
+        params.levenberg_marquardt = true;
         let mut iterations = 0;
         let mut best: Option<(State, f64)> = None;
         let mut converged = 0;

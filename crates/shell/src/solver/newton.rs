@@ -32,7 +32,20 @@ pub struct NewtonParams {
     /// four iterations; default true): no solution is near.
     #[serde(default)]
     pub stagnation_check: bool,
+    /// When the line search fails, try Levenberg-Marquardt steps
+    /// `(K + mu M) dx = -G` (`M` the lumped metric of the displacements,
+    /// constraint rows untouched; `mu` raised tenfold until the residual
+    /// falls, up to [`LM_TRIES`] times). Near a bifurcation, where a mode
+    /// of `K` (often mesh-scale) is nearly singular, the plain Newton step
+    /// is huge along it; the shift damps it while the iteration still
+    /// converges to the equilibrium (`mu` has no effect on the solution).
+    /// Default false.
+    #[serde(default)]
+    pub levenberg_marquardt: bool,
 }
+
+/// Levenberg-Marquardt shifts tried per iteration.
+pub const LM_TRIES: usize = 8;
 
 impl Default for NewtonParams {
     fn default() -> Self {
@@ -42,6 +55,7 @@ impl Default for NewtonParams {
             max_halvings: 12,
             linear_solver: LinearSolver::default(),
             stagnation_check: true,
+            levenberg_marquardt: false,
         }
     }
 }
@@ -144,6 +158,12 @@ pub fn newton_with<M: Material>(
             }
             other => other,
         };
+        let accepted = match accepted {
+            None if params.levenberg_marquardt => {
+                levenberg_marquardt_step(problem, &state, &ev, norm, target, params.linear_solver)?
+            }
+            other => other,
+        };
         let Some((s, e, n)) = accepted else {
             return Err(fail(format!(
                 "line search failed at iteration {} (residual {norm:e})",
@@ -158,4 +178,52 @@ pub fn newton_with<M: Material>(
         info.step_lengths.push(alpha);
     }
     Ok((state, ev, info))
+}
+
+/// One Levenberg-Marquardt step ([`NewtonParams::levenberg_marquardt`]):
+/// the first shift `mu = 1e-6 mean(diag K_uu) / mean(M)`, `10^k` times
+/// that for `k < LM_TRIES`, whose full step lowers the residual.
+fn levenberg_marquardt_step<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    ev: &Evaluation,
+    norm: f64,
+    target: f64,
+    solver: LinearSolver,
+) -> Result<Option<(State, Evaluation, f64)>, ShellError> {
+    // its own solver: the shifted pattern differs from Newton's
+    let mut linear = LinearSystemSolver::new(solver);
+    let Some(k) = ev.tangent.as_ref() else {
+        return Ok(None);
+    };
+    let n_free = problem.free_displacements();
+    let metric = problem.lumped_metric();
+    let mut diag = 0.0;
+    for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
+        if i == j && i < n_free {
+            diag += v.abs();
+        }
+    }
+    let mean_m = metric.iter().sum::<f64>() / n_free.max(1) as f64;
+    let mut mu = 1e-6 * (diag / n_free.max(1) as f64) / mean_m.max(f64::MIN_POSITIVE);
+    let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
+    for _ in 0..LM_TRIES {
+        let mut shifted = k.clone();
+        for (i, &m) in metric.iter().enumerate() {
+            shifted.rows.push(i);
+            shifted.cols.push(i);
+            shifted.values.push(mu * m);
+        }
+        if let Ok(dx) = linear.solve(&shifted, &rhs) {
+            let trial = problem.update(state, &dx, 1.0);
+            if let Ok(tev) = problem.evaluate(&trial, target, true) {
+                let tn = problem.residual_norm(&tev.residual);
+                if tn.is_finite() && tn < norm {
+                    return Ok(Some((trial, tev, tn)));
+                }
+            }
+        }
+        mu *= 10.0;
+    }
+    Ok(None)
 }

@@ -265,7 +265,10 @@ fn write_landscape(
     points: &[LandscapePoint],
     meta: Vec<(String, String)>,
 ) -> Result<()> {
-    // strictly increasing in the array convention (u = -u_pole)
+    // strictly increasing in the array convention (u = -u_pole), points
+    // closer than 1e-4 of the travel merged (a descent that settles slowly
+    // into a minimum leaves clusters of points there whose differences are
+    // noise: a steep spurious dV(u) between them)
     let mut pts: Vec<LandscapePoint> = points.to_vec();
     pts.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
     let span = pts
@@ -276,7 +279,7 @@ fn write_landscape(
     for p in pts {
         if kept
             .last()
-            .is_none_or(|l| l.u_pole_m - p.u_pole_m > 1e-6 * span)
+            .is_none_or(|l| l.u_pole_m - p.u_pole_m > 1e-4 * span)
         {
             kept.push(p);
         }

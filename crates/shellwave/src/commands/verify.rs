@@ -24,6 +24,112 @@ pub struct VerifyArgs {
     /// also write verify.json and verify.csv into this directory (created if missing)
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// also regenerate every FE built-in landscape from the command recorded
+    /// in it and compare with the stored table (about a minute each)
+    #[arg(long)]
+    pub builtins: bool,
+}
+
+/// Relative tolerance of a regenerated built-in landscape: largest
+/// difference of `U` over the barrier, and of `dV` over its range, on 400
+/// samples of the common `u` range.
+pub const BUILTIN_TOLERANCE: f64 = 1e-6;
+
+/// Regenerates the FE built-in `name` (CSV text `stored`) by running the
+/// `# command:` recorded in it (this executable, `--out` replaced by a
+/// scratch folder) and compares the two tables.
+fn regenerate_builtin(name: &str, stored: &str) -> Result<(f64, f64, String)> {
+    use landscape::{Interpolation, Landscape, TableData};
+    let data = TableData::from_csv_str(stored, name)?;
+    let command = data
+        .metadata
+        .get("command")
+        .with_context(|| format!("built-in {name} records no '# command:'"))?;
+    let mut words: Vec<String> = command.split_whitespace().map(String::from).collect();
+    if words.first().map(String::as_str) != Some("shellwave") || words.len() < 2 {
+        bail!("built-in {name}: the recorded command '{command}' is not a shellwave command");
+    }
+    words.remove(0);
+    let scratch =
+        std::env::temp_dir().join(format!("shellwave-verify-{}-{}", name, std::process::id()));
+    match words.iter().position(|w| w == "--out") {
+        Some(i) if i + 1 < words.len() => words[i + 1] = scratch.display().to_string(),
+        _ => {
+            words.push("--out".into());
+            words.push(scratch.display().to_string());
+        }
+    }
+    let exe = std::env::current_exe().context("cannot find the shellwave executable")?;
+    let status = std::process::Command::new(exe)
+        .args(&words)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .with_context(|| format!("cannot run 'shellwave {}'", words.join(" ")))?;
+    if !status.success() {
+        bail!("'shellwave {}' failed ({status})", words.join(" "));
+    }
+    let fresh = TableData::from_path(&scratch.join("landscape.csv"))?;
+    let _ = std::fs::remove_dir_all(&scratch);
+    let a = Landscape::from_table(data, Interpolation::Spline, name)?;
+    let b = Landscape::from_table(fresh, Interpolation::Spline, name)?;
+    let (Some((a0, a1)), Some((b0, b1))) = (a.table_range(), b.table_range()) else {
+        bail!("built-in {name} is not a table");
+    };
+    let (lo, hi) = (a0.max(b0), a1.min(b1));
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        bail!("built-in {name}: the regenerated table covers no common range");
+    }
+    let barrier = a.barrier_energy().abs().max(f64::MIN_POSITIVE);
+    let (mut du, mut dv, mut v_range) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for i in 0..400 {
+        let u = lo + (hi - lo) * i as f64 / 399.0;
+        du = du.max((a.energy(u) - b.energy(u)).abs());
+        dv = dv.max((a.swept_volume(u) - b.swept_volume(u)).abs());
+        v_range = v_range.max(a.swept_volume(u).abs());
+    }
+    Ok((
+        du / barrier,
+        dv / v_range.max(f64::MIN_POSITIVE),
+        format!("shellwave {}", words.join(" ")),
+    ))
+}
+
+/// The cases of `--builtins`, computed in parallel.
+fn builtin_cases() -> Vec<VerificationCase> {
+    use rayon::prelude::*;
+    use shell::verification::Bound;
+    // one regeneration per stored table (aliases share one)
+    let mut tables: Vec<(String, &str)> = Vec::new();
+    for (name, text) in landscape::builtin::FE_TABLES {
+        match tables.iter_mut().find(|(_, t)| t == text) {
+            Some((n, _)) => *n = format!("{n} (= {name})"),
+            None => tables.push((name.to_string(), text)),
+        }
+    }
+    tables
+        .par_iter()
+        .flat_map(|(name, text)| {
+            let case = |quantity: &str, value: f64, detail: String| VerificationCase {
+                name: format!("builtin:{name}"),
+                quantity: quantity.into(),
+                value,
+                tolerance: BUILTIN_TOLERANCE,
+                bound: Bound::AtMost,
+                passed: value <= BUILTIN_TOLERANCE,
+                rate: None,
+                detail,
+            };
+            let short = name.split(' ').next().unwrap_or(name);
+            match regenerate_builtin(short, text) {
+                Ok((u, v, cmd)) => vec![
+                    case("max |dU| / U_b (regenerated)", u, cmd.clone()),
+                    case("max |d dV| / max |dV| (regenerated)", v, cmd),
+                ],
+                Err(e) => vec![case("regeneration", f64::NAN, format!("{e:#}"))],
+            }
+        })
+        .collect()
 }
 
 fn fmt_value(v: f64) -> String {
@@ -138,7 +244,14 @@ fn write_outputs(report: &VerificationReport, dir: &std::path::Path) -> Result<(
 
 /// Runs the command.
 pub fn run(args: VerifyArgs) -> Result<()> {
-    let report = run_report(args.quick);
+    let mut report = run_report(args.quick);
+    if args.builtins {
+        let t0 = std::time::Instant::now();
+        let cases = builtin_cases();
+        report.wall_s += t0.elapsed().as_secs_f64();
+        report.passed &= cases.iter().all(|c| c.passed);
+        report.cases.extend(cases);
+    }
     if let Some(dir) = &args.out {
         write_outputs(&report, dir)?;
     }

@@ -5,6 +5,7 @@
 //! records behind them (`DIR/records/*.json`).
 
 pub mod chain;
+pub mod double;
 pub mod shell;
 pub mod shell_maps;
 pub mod theory;
@@ -27,8 +28,24 @@ pub const FIGURES: &[(&str, &str)] = &[
         "single shells: U_r and the monostable/bistable regions over H/R x T/R (FE map, 8 x 8)",
     ),
     (
+        "fig3",
+        "U(u_pole) of double shells, H/R = 0.59, T_total/R = 0.078 to 0.236 (FE: minimum energy path)",
+    ),
+    (
+        "fig4",
+        "double shells: U_r and the monostable/bistable regions over H/R x T_total/R (FE map, 6 x 6)",
+    ),
+    (
+        "fig5",
+        "double shell T_total/R = 0.158 (H = 15, T_half = 2 mm): p(dV) and u_pole(dV) along the path (FE)",
+    ),
+    (
         "fig6",
         "single shells: U_b/(mu R H T) and U_r/(mu R H T) over H in [10, 20] mm x T in [2, 6] mm (FE map, 10 x 10)",
+    ),
+    (
+        "fig6-double",
+        "double shells: U_b, U_r and bistability over H in [10, 20] mm x T_total in [2, 6] mm (FE map, 6 x 6)",
     ),
     (
         "fig8",
@@ -236,14 +253,18 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
         "fig11" => {
             let rec = out.join("records");
             let geoms = [
-                ("builtin:standin-h12.5-t3", 0.028, "H,T = 12.5, 3 mm"),
-                ("builtin:standin-h15-t4", 0.028, "H,T = 15, 4 mm"),
-                ("builtin:standin-h17.5-t5", 0.028, "H,T = 17.5, 5 mm"),
+                ("builtin:double-h12.5-t3", 0.028, "H,T = 12.5, 3 mm"),
+                ("builtin:double-h15-t4", 0.028, "H,T = 15, 4 mm"),
+                (
+                    "builtin:standin-h17.5-t5",
+                    0.028,
+                    "H,T = 17.5, 5 mm (stand-in)",
+                ),
             ];
             let tubes = [
-                ("builtin:standin-h15-t4", 0.022, "L_t = 22 mm"),
-                ("builtin:standin-h15-t4", 0.028, "L_t = 28 mm"),
-                ("builtin:standin-h15-t4", 0.032, "L_t = 32 mm"),
+                ("builtin:double-h15-t4", 0.022, "L_t = 22 mm"),
+                ("builtin:double-h15-t4", 0.028, "L_t = 28 mm"),
+                ("builtin:double-h15-t4", 0.032, "L_t = 32 mm"),
             ];
             let mut points = Vec::new();
             for (spec, lt, _) in geoms.iter().chain(tubes.iter()) {
@@ -284,7 +305,7 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                     theory::kink_versus_energy(
                         &groups,
                         false,
-                        "Kink speed (N = 500, beta = 0; stand-in landscapes)",
+                        "Kink speed (N = 500, beta = 0; FE double-shell landscapes, 17.5/5 mm: analytic stand-in)",
                     )
                     .caption(format!(
                         "Largest |c_discrete/c_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.0} % for \
@@ -312,7 +333,7 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             crate::output::write_json(&recs, &rec_dir.join("fig12.json"))?;
             let fig = theory::velocity_versus_position(
                 &recs,
-                "Velocity along the damped array (N = 10, beta = 2.5 kg/s; stand-in landscape)",
+                "Velocity along the damped array (N = 10, beta = 2.5 kg/s; FE landscape builtin:paper-double)",
             )
             .y_range(0.0, 1000.0)
             .caption(
@@ -329,6 +350,10 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
         "fig1" => files.extend(shell::fig1(out)?),
         "fig2" => files.extend(shell::fig2(out)?),
         "fig6" => files.extend(shell::fig6(out)?),
+        "fig3" => files.extend(double::fig3(out)?),
+        "fig4" => files.extend(double::fig4(out)?),
+        "fig5" => files.extend(double::fig5(out)?),
+        "fig6-double" => files.extend(double::fig6_double(out)?),
         "fig13" => {
             let rec = out.join("records");
             let spec = "builtin:default";
@@ -371,7 +396,7 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             };
             let fig = theory::n_stop(
                 &groups,
-                "N_stop versus input energy (N = 500; stand-in landscape)",
+                "N_stop versus input energy (N = 500; FE landscape builtin:paper-double)",
             )
             .caption(format!(
                 "Discrete N_stop counted from where E_in is measured. Largest |discrete/continuum - 1|: \
