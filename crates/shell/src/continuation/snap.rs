@@ -231,15 +231,7 @@ pub fn trace_volume_legs<M: Material>(
                     if info.iterations <= p.fast_iterations {
                         h = (h * p.growth).min(p.max_step);
                     }
-                    points.push(VolumePathPoint {
-                        leg,
-                        volume_change: ev.volume - v0,
-                        pressure: s.cavity_pressure,
-                        energy: ev.energy,
-                        monitor: monitor(&s),
-                        iterations: info.iterations,
-                        landed: false,
-                    });
+                    points.push(converged_point(leg, &s, &ev, &info, v0, &monitor));
                     states.push(s);
                     dv = dv_next;
                     secant = true;
@@ -306,15 +298,7 @@ pub fn trace_volume_legs<M: Material>(
                             }
                         }
                         if let Some((s, ev, info, dv_j)) = jumped {
-                            points.push(VolumePathPoint {
-                                leg,
-                                volume_change: ev.volume - v0,
-                                pressure: s.cavity_pressure,
-                                energy: ev.energy,
-                                monitor: monitor(&s),
-                                iterations: info.iterations,
-                                landed: false,
-                            });
+                            points.push(converged_point(leg, &s, &ev, &info, v0, &monitor));
                             states.push(s);
                             dv = dv_j;
                             h = last_step;
@@ -384,4 +368,24 @@ pub fn trace_volume_legs<M: Material>(
         limit_point,
         jumps,
     })
+}
+
+/// The record of a state Newton converged to on leg `leg`.
+fn converged_point(
+    leg: usize,
+    s: &State,
+    ev: &crate::assembly::Evaluation,
+    info: &crate::solver::NewtonInfo,
+    v0: f64,
+    monitor: impl Fn(&State) -> f64,
+) -> VolumePathPoint {
+    VolumePathPoint {
+        leg,
+        volume_change: ev.volume - v0,
+        pressure: s.cavity_pressure,
+        energy: ev.energy,
+        monitor: monitor(s),
+        iterations: info.iterations,
+        landed: false,
+    }
 }

@@ -26,6 +26,7 @@ use shell::profile::ShellProfile;
 use shell::shells::{DoubleShell, DoubleShellParams};
 
 use crate::commands::map::{self, MapArgs};
+use crate::figures::shell::copy_maps;
 
 /// `R` of the study's shells (m).
 const R: f64 = 0.0254;
@@ -357,20 +358,6 @@ fn map_args(out: PathBuf, ratios: bool) -> MapArgs {
         retry_failed: false,
         json: false,
     }
-}
-
-fn copy_maps(from: &Path, out: &Path, prefix: &str, stems: &[&str]) -> Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    for stem in stems {
-        for ext in ["png", "svg"] {
-            let src = from.join(format!("{stem}.{ext}"));
-            let dst = out.join(format!("{prefix}-{stem}.{ext}"));
-            std::fs::copy(&src, &dst)
-                .with_context(|| format!("cannot copy {} to {}", src.display(), dst.display()))?;
-            files.push(dst);
-        }
-    }
-    Ok(files)
 }
 
 /// Item 4: U_r and the bistable region of double shells over H/R x

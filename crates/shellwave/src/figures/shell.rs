@@ -126,7 +126,13 @@ fn map_args(out: PathBuf, ratios: bool) -> MapArgs {
     }
 }
 
-fn copy_maps(from: &Path, out: &Path, prefix: &str, stems: &[&str]) -> Result<Vec<PathBuf>> {
+/// Copies `DIR/STEM.png|svg` of a map run to `OUT/PREFIX-STEM.png|svg`.
+pub(crate) fn copy_maps(
+    from: &Path,
+    out: &Path,
+    prefix: &str,
+    stems: &[&str],
+) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for stem in stems {
         for ext in ["png", "svg"] {
