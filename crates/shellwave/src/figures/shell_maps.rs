@@ -43,10 +43,14 @@ impl MapAxes {
             Self::Millimetres => r.t_m * 1e3,
         }
     }
-    fn labels(self) -> (&'static str, &'static str) {
-        match self {
-            Self::Ratio => ("dome height H/R", "wall thickness T/R"),
-            Self::Millimetres => ("dome height H (mm)", "wall thickness T (mm)"),
+    fn labels(self, kind: MapKind) -> (&'static str, &'static str) {
+        match (self, kind) {
+            (Self::Ratio, MapKind::Single) => ("dome height H/R", "wall thickness T/R"),
+            (Self::Ratio, MapKind::Double) => ("dome height H/R", "total thickness T_total/R"),
+            (Self::Millimetres, MapKind::Single) => ("dome height H (mm)", "wall thickness T (mm)"),
+            (Self::Millimetres, MapKind::Double) => {
+                ("dome height H (mm)", "total thickness T_total (mm)")
+            }
         }
     }
     /// The self-intersection limit `T = R^2/(6H)` at `x`, in axis units.
@@ -156,7 +160,7 @@ pub fn draw_maps(
 ) -> Result<Vec<PathBuf>> {
     let what = kind.label();
     let grid = Grid::new(records, axes)?;
-    let (xl, yl) = axes.labels();
+    let (xl, yl) = axes.labels(kind);
     let mut files = Vec::new();
     let release = Heatmap::new(
         format!("Energy release U_r/(mu R H T), {what} ({note})"),
@@ -199,7 +203,7 @@ fn bistability(
     grid: &Grid<'_>,
     note: &str,
 ) -> Figure {
-    let (xl, yl) = axes.labels();
+    let (xl, yl) = axes.labels(kind);
     let (x0, x1) = Grid::span(&grid.x);
     let (y0, y1) = Grid::span(&grid.y);
     // room above the grid for the legend
