@@ -668,6 +668,28 @@ mod tests {
     }
 
     #[test]
+    fn element_references_residual_and_tangent_match_finite_differences() {
+        // a prestressed body: every element stress-free at coordinates
+        // that differ from the nodes (scaled and sheared per element)
+        let mut p = quarter_sphere();
+        let refs: Vec<[[f64; 2]; 9]> = (0..p.mesh.elements.len())
+            .map(|e| {
+                let s = 1.0 + 0.03 * (e as f64 + 1.0);
+                std::array::from_fn(|a| {
+                    let x = p.mesh.nodes[p.mesh.elements[e][a]];
+                    [s * x[0], s * x[1] + 0.02 * x[0]]
+                })
+            })
+            .collect();
+        p.mesh.element_reference = Some(refs);
+        check_derivatives(&p, 2.0, |s| p.cavity_volume(s));
+        // the undisplaced state is no longer stress-free: out of equilibrium
+        let s0 = p.reference_state();
+        let ev = p.evaluate(&s0, p.cavity_volume(&s0), false).unwrap();
+        assert!(p.residual_norm(&ev.residual) > 1e-3);
+    }
+
+    #[test]
     fn pressure_control_matches_finite_differences() {
         let p = quarter_sphere().with_pressure_control();
         let target = 0.7;
