@@ -443,19 +443,30 @@ fn write_arc_length(
     Ok(())
 }
 
-fn run_single(args: &ShellArgs) -> Result<()> {
+/// The profile (`--r --h --t --s`), shear modulus and mesh (`--mesh`, else
+/// `default_mesh`) of single and double shells.
+fn inputs(
+    args: &ShellArgs,
+    default_mesh: ShellMeshParams,
+    what: &'static str,
+) -> Result<(ShellProfile, f64, ShellMeshParams)> {
     let profile = ShellProfile::new(
         length(&args.r, "r")?,
         length(&args.h, "h")?,
         length(&args.t, "t")?,
         length(&args.s, "s")?,
     )
-    .context("invalid shell geometry")?;
+    .context(what)?;
     let mu = pressure(&args.mu, "mu")?;
     let mesh = match &args.mesh {
         Some(m) => parse_mesh(m)?,
-        None => ShellMeshParams::default(),
+        None => default_mesh,
     };
+    Ok((profile, mu, mesh))
+}
+
+fn run_single(args: &ShellArgs) -> Result<()> {
+    let (profile, mu, mesh) = inputs(args, ShellMeshParams::default(), "invalid shell geometry")?;
     let support = match args.support {
         Support::ClampedRim => RimSupport::ClampedRim,
         Support::OuterEdge => RimSupport::OuterEdgeClamped,
@@ -734,18 +745,11 @@ fn run_double(args: &ShellArgs) -> Result<()> {
     if args.support != Support::ClampedRim {
         bail!("double shells are analysed with the rim clamped (spec 1.2); drop --support");
     }
-    let profile = ShellProfile::new(
-        length(&args.r, "r")?,
-        length(&args.h, "h")?,
-        length(&args.t, "t")?,
-        length(&args.s, "s")?,
-    )
-    .context("invalid geometry of the single shells the double shell is made of")?;
-    let mu = pressure(&args.mu, "mu")?;
-    let mesh = match &args.mesh {
-        Some(m) => parse_mesh(m)?,
-        None => DoubleShellParams::default().mesh,
-    };
+    let (profile, mu, mesh) = inputs(
+        args,
+        DoubleShellParams::default().mesh,
+        "invalid geometry of the single shells the double shell is made of",
+    )?;
     let mut shell = DoubleShell::new(DoubleShellParams {
         profile,
         shear_modulus: mu,

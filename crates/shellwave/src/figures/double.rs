@@ -25,8 +25,7 @@ use shell::analysis::{analyse_double, AnalysisParams, DoubleShellAnalysis, Lands
 use shell::profile::ShellProfile;
 use shell::shells::{DoubleShell, DoubleShellParams};
 
-use crate::commands::map::{self, MapArgs};
-use crate::figures::shell::copy_maps;
+use crate::figures::shell::{map_figure, MapGrid};
 
 /// `R` of the study's shells (m).
 const R: f64 = 0.0254;
@@ -342,41 +341,26 @@ pub fn fig5(out: &Path) -> Result<Vec<PathBuf>> {
     )?)
 }
 
-fn map_args(out: PathBuf, ratios: bool) -> MapArgs {
-    MapArgs {
-        kind: "double".into(),
-        h_over_r: ratios.then(|| "0.39:0.78:6".into()),
-        t_over_r: ratios.then(|| "0.078:0.236:6".into()),
-        h: (!ratios).then(|| "10mm:20mm:6".into()),
-        t: (!ratios).then(|| "2mm:6mm:6".into()),
-        r: "25.4mm".into(),
-        s: "20mm".into(),
-        mu: "83kPa".into(),
-        mesh: None,
-        out,
-        threads: None,
-        retry_failed: false,
-        json: false,
-    }
-}
-
 /// Item 4: U_r and the bistable region of double shells over H/R x
 /// T_total/R (6 x 6).
 pub fn fig4(out: &Path) -> Result<Vec<PathBuf>> {
-    let dir = out.join("records").join("fig4");
-    map::run(map_args(dir.clone(), true))?;
-    copy_maps(&dir, out, "fig4", &["map_release", "map_bistability"])
+    map_figure(
+        out,
+        "fig4",
+        "double",
+        MapGrid::Ratio("0.39:0.78:6", "0.078:0.236:6"),
+        &["map_release", "map_bistability"],
+    )
 }
 
 /// Item 6 for double shells: U_b, U_r and bistability over H in [10, 20] mm
 /// x T_total in [2, 6] mm (6 x 6).
 pub fn fig6_double(out: &Path) -> Result<Vec<PathBuf>> {
-    let dir = out.join("records").join("fig6-double");
-    map::run(map_args(dir.clone(), false))?;
-    copy_maps(
-        &dir,
+    map_figure(
         out,
         "fig6-double",
+        "double",
+        MapGrid::Length("10mm:20mm:6", "2mm:6mm:6"),
         &["map_barrier", "map_release", "map_bistability"],
     )
 }

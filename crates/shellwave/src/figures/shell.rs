@@ -108,31 +108,48 @@ pub fn fig1(out: &Path) -> Result<Vec<PathBuf>> {
     Ok(render(&fig, &out.join("fig1-landscapes"))?)
 }
 
-fn map_args(out: PathBuf, ratios: bool) -> MapArgs {
-    MapArgs {
-        kind: "single".into(),
-        h_over_r: ratios.then(|| "0.39:0.78:8".into()),
-        t_over_r: ratios.then(|| "0.04:0.24:8".into()),
-        h: (!ratios).then(|| "10mm:20mm:10".into()),
-        t: (!ratios).then(|| "2mm:6mm:10".into()),
+/// The grid of a map figure: `(H, T)` ranges as ratios to R or in lengths.
+pub(crate) enum MapGrid {
+    /// `--h-over-r`, `--t-over-r`.
+    Ratio(&'static str, &'static str),
+    /// `--h`, `--t`.
+    Length(&'static str, &'static str),
+}
+
+/// Runs the map of `kind` over `grid` into `DIR/records/NAME` (resumable)
+/// and copies its `stems` to `DIR/NAME-STEM.png|svg`.
+pub(crate) fn map_figure(
+    out: &Path,
+    name: &str,
+    kind: &str,
+    grid: MapGrid,
+    stems: &[&str],
+) -> Result<Vec<PathBuf>> {
+    let dir = out.join("records").join(name);
+    let (ratio, length) = match grid {
+        MapGrid::Ratio(h, t) => (Some((h, t)), None),
+        MapGrid::Length(h, t) => (None, Some((h, t))),
+    };
+    map::run(MapArgs {
+        kind: kind.into(),
+        h_over_r: ratio.map(|g| g.0.into()),
+        t_over_r: ratio.map(|g| g.1.into()),
+        h: length.map(|g| g.0.into()),
+        t: length.map(|g| g.1.into()),
         r: "25.4mm".into(),
         s: "20mm".into(),
         mu: "83kPa".into(),
         mesh: None,
-        out,
+        out: dir.clone(),
         threads: None,
         retry_failed: false,
         json: false,
-    }
+    })?;
+    copy_maps(&dir, out, name, stems)
 }
 
 /// Copies `DIR/STEM.png|svg` of a map run to `OUT/PREFIX-STEM.png|svg`.
-pub(crate) fn copy_maps(
-    from: &Path,
-    out: &Path,
-    prefix: &str,
-    stems: &[&str],
-) -> Result<Vec<PathBuf>> {
+fn copy_maps(from: &Path, out: &Path, prefix: &str, stems: &[&str]) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for stem in stems {
         for ext in ["png", "svg"] {
@@ -148,20 +165,23 @@ pub(crate) fn copy_maps(
 
 /// Item 2: U_r and the monostable/bistable regions over H/R x T/R (8 x 8).
 pub fn fig2(out: &Path) -> Result<Vec<PathBuf>> {
-    let dir = out.join("records").join("fig2");
-    map::run(map_args(dir.clone(), true))?;
-    copy_maps(&dir, out, "fig2", &["map_release", "map_bistability"])
+    map_figure(
+        out,
+        "fig2",
+        "single",
+        MapGrid::Ratio("0.39:0.78:8", "0.04:0.24:8"),
+        &["map_release", "map_bistability"],
+    )
 }
 
 /// Item 6: U_b/(mu R H T) and U_r/(mu R H T) over H in [10, 20] mm x T in
 /// [2, 6] mm (10 x 10).
 pub fn fig6(out: &Path) -> Result<Vec<PathBuf>> {
-    let dir = out.join("records").join("fig6");
-    map::run(map_args(dir.clone(), false))?;
-    copy_maps(
-        &dir,
+    map_figure(
         out,
         "fig6",
+        "single",
+        MapGrid::Length("10mm:20mm:10", "2mm:6mm:10"),
         &["map_barrier", "map_release", "map_bistability"],
     )
 }
