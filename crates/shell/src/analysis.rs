@@ -222,6 +222,10 @@ pub struct ShellAnalysis {
     pub notes: Vec<String>,
     /// Wall time of each phase (label, s).
     pub timings: Vec<(String, f64)>,
+    /// The lowest saddle's state (the barrier's), for restarts on other
+    /// meshes ([`crate::shells::DoubleShell::transfer`]); not serialised.
+    #[serde(skip)]
+    pub saddle_state: Option<State>,
 }
 
 impl ShellAnalysis {
@@ -921,6 +925,7 @@ pub fn analyse_single(
         support: shell.params.support,
         natural_source: "as fabricated",
         inverted_source: "inverted state (from the mirrored shape)",
+        saddle_fallback: None,
     };
     let timings = vec![("inverted state".to_string(), clock.elapsed().as_secs_f64())];
     analyse_case(&case, search, params, timings)
@@ -944,7 +949,14 @@ pub(crate) struct Case<'a> {
     /// Labels of the two states in [`StationaryState::source`].
     pub natural_source: &'static str,
     pub inverted_source: &'static str,
+    /// Called when the branches give no saddle between the two stable
+    /// states: a guess of the saddle (Newton at `p = 0` polishes it), and
+    /// how it was found.
+    pub saddle_fallback: Option<SaddleFallback<'a>>,
 }
+
+/// See [`Case::saddle_fallback`].
+pub(crate) type SaddleFallback<'a> = &'a dyn Fn() -> Result<(State, String), ShellError>;
 
 /// Steps 2 to 7 of the module doc from the natural state and the outcome
 /// of the search for the inverted one.
@@ -1269,6 +1281,64 @@ pub(crate) fn analyse_case(
         }
     }
 
+    // 4b. no saddle between the stable states on any branch: the case's
+    // fallback guess (double shells: continuation in the thickness)
+    if let (Some(inv), Some(fallback)) = (&inverted, case.saddle_fallback) {
+        let ui = monitor(inv);
+        let found = stationary
+            .iter()
+            .skip(2)
+            .any(|q| q.kind == StationaryKind::Saddle && q.u_pole_m < 0.0 && q.u_pole_m > ui);
+        if !found {
+            let mut lm = params.newton;
+            lm.levenberg_marquardt = true;
+            lm.stagnation_check = false;
+            lm.max_iterations = lm.max_iterations.max(60);
+            let mut plain = lm;
+            plain.levenberg_marquardt = false;
+            let polished = fallback().and_then(|(guess, how)| {
+                newton(&pressure_problem, &guess, 0.0, &plain)
+                    .or_else(|_| newton(&pressure_problem, &guess, 0.0, &lm))
+                    .map(|(s, _, info)| (s, how, info))
+            });
+            match polished {
+                Ok((sd, how, info)) => {
+                    newton_iterations += info.iterations;
+                    let w = monitor(&sd);
+                    if w < 0.0
+                        && w > ui
+                        && !stationary.iter().any(|q| (q.u_pole_m - w).abs() < 1e-3 * h)
+                    {
+                        let st = classify(&sd, format!("p = 0, {how}"))?;
+                        notes.push(format!(
+                            "no saddle on the branches: {how} gives a stationary state at \
+                             u_pole = {:.3} mm of index {} ({:?})",
+                            w * 1e3,
+                            st.index,
+                            st.kind
+                        ));
+                        stationary.push(st);
+                        saddle_states.push((
+                            sd,
+                            stationary.len() - 1,
+                            reference.clone(),
+                            inv.clone(),
+                        ));
+                    } else {
+                        notes.push(format!(
+                            "no saddle on the branches; {how} gives a state at u_pole = {:.3} mm, \
+                             not between the stable states",
+                            w * 1e3
+                        ));
+                    }
+                }
+                Err(e) => notes.push(format!(
+                    "no saddle on the branches; the fallback failed: {e}"
+                )),
+            }
+        }
+    }
+
     lap("stationary states", &mut timings);
     // 5. bistability, barrier, release
     let natural = stationary[0].clone();
@@ -1575,6 +1645,12 @@ pub(crate) fn analyse_case(
         .filter(|s| s.kind == StationaryKind::Minimum)
         .map(|s| s.u_pole_m)
         .collect();
+    let saddle_state = saddle.as_ref().and_then(|(si, _)| {
+        saddle_states
+            .iter()
+            .find(|(_, k, _, _)| k == si)
+            .map(|(s, ..)| s.clone())
+    });
     Ok(ShellAnalysis {
         support: case.support,
         unknowns: problem.unknowns(),
@@ -1596,6 +1672,7 @@ pub(crate) fn analyse_case(
         newton_iterations,
         notes,
         timings,
+        saddle_state,
     })
 }
 
@@ -1626,6 +1703,10 @@ pub struct DoubleShellAnalysis {
     /// `|H_d(down) + H_d(up)|` (m): the down state's pole height against
     /// minus the up state's.
     pub pole_asymmetry_m: f64,
+    /// The up state (for restarts on other meshes, [`barrier_on_mesh`]);
+    /// not serialised.
+    #[serde(skip)]
+    pub up_state: Option<State>,
 }
 
 /// Analyses a double shell (spec 1.2): the stable states
@@ -1638,6 +1719,53 @@ pub fn analyse_double(
     shell: &mut crate::shells::DoubleShell,
     params: &AnalysisParams,
 ) -> Result<DoubleShellAnalysis, ShellError> {
+    analyse_double_with(shell, params, true)
+}
+
+/// The saddle of a double shell whose branches give none: the same shell
+/// at half its thickness analysed (path and saddle, no landscape), its
+/// saddle continued in the thickness to this shell's
+/// ([`crate::shells::DoubleShell::continue_in_thickness`]).
+fn saddle_by_thickness(
+    shell: &crate::shells::DoubleShell,
+    params: &AnalysisParams,
+) -> Result<(State, String), ShellError> {
+    let mut p = shell.params;
+    p.profile.thickness *= 0.5;
+    let mut thin = crate::shells::DoubleShell::with_newton(p, &params.newton)?;
+    let thin_params = AnalysisParams {
+        mep: false,
+        classify_path: false,
+        ..*params
+    };
+    let a = analyse_double_with(&mut thin, &thin_params, false)?;
+    let Some(saddle) = a.analysis.saddle_state else {
+        return Err(ShellError::NoConvergence {
+            step: 0,
+            target: p.profile.thickness,
+            reason: format!(
+                "the same shell at T = {:.3} mm has no saddle on its branches either",
+                p.profile.thickness * 1e3
+            ),
+        });
+    };
+    let (target, mut states) =
+        thin.continue_in_thickness(vec![saddle], shell.params.profile.thickness, &params.newton)?;
+    let guess = shell.transfer(&target, &states.remove(0))?;
+    Ok((
+        guess,
+        format!(
+            "the saddle of T = {:.3} mm continued in the thickness",
+            p.profile.thickness * 1e3
+        ),
+    ))
+}
+
+fn analyse_double_with(
+    shell: &mut crate::shells::DoubleShell,
+    params: &AnalysisParams,
+    fallback: bool,
+) -> Result<DoubleShellAnalysis, ShellError> {
     let clock = std::time::Instant::now();
     let pressure = shell.problem.clone().with_pressure_control();
     let flat = pressure.evaluate(&shell.flat_state, 0.0, false)?;
@@ -1645,7 +1773,18 @@ pub fn analyse_double(
     let flat_index = state_stability(&pressure, &shell.flat_state, 0.0)?
         .free
         .negative;
-    let (up, down, solves) = shell.stable_states(&params.newton)?;
+    let mut stable_notes = Vec::new();
+    let (up, down, solves) = match shell.stable_states(&params.newton) {
+        Ok(x) => x,
+        Err(e) => {
+            stable_notes.push(format!(
+                "no up state from bent guesses ({e}); found by continuation in the thickness \
+                 from T/2"
+            ));
+            shell.stable_states_by_thickness(&params.newton)?
+        }
+    };
+    let up_state = Some(up.clone());
     let e_up = pressure.evaluate(&up, 0.0, false)?.energy;
     let e_down = pressure.evaluate(&down, 0.0, false)?.energy;
     let h_d = shell.half_travel();
@@ -1654,19 +1793,27 @@ pub fn analyse_double(
     let search = InvertedStateSearch {
         verdict: InvertedSearch::Found,
         state: Some(down),
-        notes: vec![format!(
+        notes: std::iter::once(format!(
             "double shell: flat state residual {flat_residual:.2e}, index {flat_index}; up \
-             state at H_d = {:.4} mm from bent guesses, down state its mirror image \
+             state at H_d = {:.4} mm from {}, down state its mirror image \
              (|dU| = {:.2e} J, |dH| = {:.2e} m)",
             h_d * 1e3,
+            if stable_notes.is_empty() {
+                "bent guesses"
+            } else {
+                "continuation in the thickness"
+            },
             (e_down - e_up).abs(),
             pole_asymmetry_m
-        )],
+        ))
+        .chain(stable_notes)
+        .collect(),
         solves,
         thickness_continuation: None,
     };
     let shell_ref: &crate::shells::DoubleShell = shell;
     let monitor = |s: &State| shell_ref.pole_displacement(s);
+    let saddle_fallback = || saddle_by_thickness(shell_ref, params);
     let case = Case {
         problem: &shell_ref.problem,
         natural: up,
@@ -1680,6 +1827,11 @@ pub fn analyse_double(
         support: RimSupport::ClampedRim,
         natural_source: "up state (released from the flat state)",
         inverted_source: "down state (mirror image of the up state)",
+        saddle_fallback: if fallback {
+            Some(&saddle_fallback)
+        } else {
+            None
+        },
     };
     let timings = vec![("stable states".to_string(), clock.elapsed().as_secs_f64())];
     let analysis = analyse_case(&case, search, params, timings)?;
@@ -1693,5 +1845,90 @@ pub fn analyse_double(
         stable_energy_j: e_up,
         stable_energy_asymmetry_j: (e_down - e_up).abs(),
         pole_asymmetry_m,
+        up_state,
     })
+}
+
+/// The barrier of a double shell re-solved on another mesh
+/// ([`barrier_on_mesh`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshBarrier {
+    /// Elements along the meridian and through the thickness of one half.
+    pub mesh: [usize; 2],
+    /// Meridional grading of the mesh.
+    pub grading: f64,
+    /// Unknowns of the problem.
+    pub unknowns: usize,
+    /// `H_d` on this mesh (m).
+    pub half_travel_m: f64,
+    /// Strain energy of the up state (J).
+    pub stable_energy_j: f64,
+    /// Strain energy of the saddle (J).
+    pub saddle_energy_j: f64,
+    /// `U_b` = saddle - up state (J).
+    pub energy_barrier_j: f64,
+    /// Pole displacement of the saddle from the up state (m).
+    pub saddle_u_pole_m: f64,
+    /// Negative eigenvalues (pressure control) of the up state and of the
+    /// saddle on this mesh (all modes, mesh-scale ones included).
+    pub stable_index: usize,
+    /// See `stable_index`.
+    pub saddle_index: usize,
+    /// Newton iterations of both solves.
+    pub newton_iterations: usize,
+}
+
+/// Re-solves the up state and the barrier's saddle of a double shell on
+/// another mesh: both states of `source` (the shell they were found on)
+/// are transferred to `target`'s mesh ([`crate::shells::DoubleShell::transfer`])
+/// and polished by Newton at zero cavity pressure (Levenberg-Marquardt
+/// fallback). This measures the mesh dependence of `U_b` on meshes where
+/// the path itself is not traced again (on fine meshes the inverted half's
+/// compressed pole surface develops mesh-scale crease modes that stall
+/// volume control before the saddle; Newton on the stationary state does
+/// not care). Sets `target`'s `H_d`; returns the record and the two
+/// states on `target`'s mesh.
+pub fn barrier_on_mesh(
+    target: &mut crate::shells::DoubleShell,
+    source: &crate::shells::DoubleShell,
+    up: &State,
+    saddle: &State,
+    newton_params: &NewtonParams,
+) -> Result<(MeshBarrier, State, State), ShellError> {
+    let pressure = target.problem.clone().with_pressure_control();
+    let mut params = *newton_params;
+    params.max_iterations = params.max_iterations.max(60);
+    params.stagnation_check = false;
+    let mut lm = params;
+    lm.levenberg_marquardt = true;
+    let solve = |guess: &State, what: &str| {
+        newton(&pressure, guess, 0.0, &params)
+            .or_else(|_| newton(&pressure, guess, 0.0, &lm))
+            .map_err(|e| ShellError::NoConvergence {
+                step: 0,
+                target: 0.0,
+                reason: format!("the {what} transferred to the target mesh: {e}"),
+            })
+    };
+    let (up_t, up_ev, up_info) = solve(&target.transfer(source, up)?, "up state")?;
+    let (sd_t, sd_ev, sd_info) = solve(&target.transfer(source, saddle)?, "saddle")?;
+    target.set_half_travel(target.pole_height(&up_t));
+    let index = |s: &State| -> Result<usize, ShellError> {
+        Ok(state_stability(&pressure, s, 0.0)?.free.negative)
+    };
+    let m = target.params.mesh;
+    let record = MeshBarrier {
+        mesh: [m.n_along, m.n_through],
+        grading: m.grading,
+        unknowns: target.problem.unknowns(),
+        half_travel_m: target.half_travel(),
+        stable_energy_j: up_ev.energy,
+        saddle_energy_j: sd_ev.energy,
+        energy_barrier_j: sd_ev.energy - up_ev.energy,
+        saddle_u_pole_m: target.pole_displacement(&sd_t),
+        stable_index: index(&up_t)?,
+        saddle_index: index(&sd_t)?,
+        newton_iterations: up_info.iterations + sd_info.iterations,
+    };
+    Ok((record, up_t, sd_t))
 }

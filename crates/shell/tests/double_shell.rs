@@ -48,3 +48,70 @@ fn bad_input_is_refused() {
     p.shear_modulus = -1.0;
     assert!(DoubleShell::new(p).is_err());
 }
+
+#[test]
+fn states_transfer_between_meshes() {
+    let mut d = DoubleShell::new(coarse()).unwrap();
+    let (up, _, _) = d.stable_states(&NewtonParams::default()).unwrap();
+    // onto the same mesh: the identity
+    let same = d.transfer(&d, &up).unwrap();
+    for (a, b) in same.displacement.iter().zip(&up.displacement) {
+        assert!((a[0] - b[0]).abs() < 1e-14 && (a[1] - b[1]).abs() < 1e-14);
+    }
+    for (a, b) in same.element_pressure.iter().zip(&up.element_pressure) {
+        for k in 0..3 {
+            assert!((a[k] - b[k]).abs() < 1e-9 * a[0].abs().max(1.0));
+        }
+    }
+    // onto a finer mesh (1.5 x in each direction): a guess from which
+    // Newton at p = 0 lands on the up state there, close to the coarse one
+    let mut p = coarse();
+    p.mesh.n_along = 24;
+    p.mesh.n_through = 3;
+    let fine = DoubleShell::new(p).unwrap();
+    let guess = fine.transfer(&d, &up).unwrap();
+    // the pole node sits at a node of both meshes: interpolated exactly
+    let at = |m: &DoubleShell, st: &shell::State, n: usize| {
+        let (x, u) = (m.problem.mesh.nodes[n], st.displacement[n]);
+        [x[0] + u[0], x[1] + u[1]]
+    };
+    let (pf, pc) = (at(&fine, &guess, 0), at(&d, &up, 0));
+    assert!(
+        (pf[1] - pc[1]).abs() < 1e-12 && pf[0].abs() < 1e-15,
+        "{pf:?} vs {pc:?}"
+    );
+    // the cap means differ with the cap's nodes (radius T, whole segments)
+    let (hg, hu) = (fine.pole_height(&guess), d.pole_height(&up));
+    assert!((hg - hu).abs() < 0.01 * hu, "{hg} vs {hu}");
+    let pressure = fine.problem.clone().with_pressure_control();
+    let (s, ev, info) = shell::solver::newton(&pressure, &guess, 0.0, &NewtonParams::default())
+        .expect("Newton from the transferred state");
+    assert!(info.iterations <= 12, "{} iterations", info.iterations);
+    let e_coarse = d.energy(&up).unwrap();
+    assert!(
+        (ev.energy / e_coarse - 1.0).abs() < 0.02,
+        "{} vs {e_coarse}",
+        ev.energy
+    );
+    assert!((fine.pole_height(&s) / d.half_travel() - 1.0).abs() < 0.01);
+    // a state that is not of the source mesh is refused
+    assert!(d.transfer(&fine, &up).is_err(), "state of the wrong mesh");
+}
+
+#[test]
+fn thickness_continuation_finds_the_up_state_of_bent_guesses() {
+    // a shell whose bent guesses work: the continuation from T/2 lands on
+    // the same up state
+    let mut p = coarse();
+    p.profile.thickness = 2.5e-3;
+    let mut a = DoubleShell::new(p).unwrap();
+    let (up_a, _, _) = a.stable_states(&NewtonParams::default()).unwrap();
+    let mut b = DoubleShell::new(p).unwrap();
+    let (up_b, down_b, _) = b
+        .stable_states_by_thickness(&NewtonParams::default())
+        .unwrap();
+    let (ea, eb) = (a.energy(&up_a).unwrap(), b.energy(&up_b).unwrap());
+    assert!((ea - eb).abs() < 1e-9 * ea, "{ea} vs {eb}");
+    assert!((a.half_travel() - b.half_travel()).abs() < 1e-9);
+    assert!((b.pole_height(&down_b) + b.half_travel()).abs() < 1e-9);
+}

@@ -305,6 +305,11 @@ fn shell_bad_input_is_refused_clearly() {
             &["shell", "--kind", "double", "--mass", "-3g"],
             "positive mass",
         ),
+        (&["shell", "--refine", "64,8"], "use it with --kind double"),
+        (
+            &["shell", "--kind", "double", "--refine", "64"],
+            "N_ALONG,N_THROUGH",
+        ),
         (&["shell", "--kind", "sphere"], "--inner-radius"),
         (
             &[

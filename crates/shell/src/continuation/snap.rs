@@ -266,35 +266,58 @@ pub fn trace_volume_legs<M: Material>(
                         jump_newton.stagnation_check = false;
                         jump_newton.levenberg_marquardt = true;
                         jump_newton.max_iterations = jump_newton.max_iterations.max(30);
-                        for factor in [2.0, 8.0, 32.0, 128.0] {
-                            let mut dv_j = dv + dir * (factor * last_step).min(p.max_step);
+                        // jumps of 2 .. 128 stall steps (capped at the largest
+                        // step), then of 2 .. 4 largest steps: a stretch where
+                        // mesh-scale modes cross zero one after the other can
+                        // be wider than one step
+                        let lengths = [2.0, 8.0, 32.0, 128.0]
+                            .map(|f| (f * last_step).min(p.max_step))
+                            .into_iter()
+                            .chain([2.0, 3.0, 4.0].map(|f| f * p.max_step));
+                        let mut tried = f64::NEG_INFINITY;
+                        for length in lengths {
+                            if length <= tried {
+                                continue;
+                            }
+                            tried = length;
+                            let mut dv_j = dv + dir * length;
                             if dir * (end - dv_j) < 0.0 {
                                 dv_j = end;
                             }
                             let t = (dv_j - dv) / (dv - dv_prev);
-                            let guess = extrapolate(&states[base], &states[n - 1], t);
                             let p_lin = points[n - 1].pressure
                                 + t * (points[n - 1].pressure - points[base].pressure);
                             let m_lin = m_last + t * (m_last - points[base].monitor);
                             let tol_p = 0.1 * (p_lin - points[n - 1].pressure).abs()
                                 + 0.01 * points[n - 1].pressure.abs();
-                            let rj =
-                                newton_with(problem, &guess, v0 + dv_j, &jump_newton, &mut linear);
-                            if std::env::var("SW_DEBUG_JUMP").is_ok() {
-                                match &rj {
-                                    Ok((s, _, _)) => eprintln!("jump {factor} dv {dv_j:e}: p {} vs {p_lin} tol {tol_p}, m {} vs {m_lin}", s.cavity_pressure, monitor(s)),
-                                    Err(e) => eprintln!("jump {factor} dv {dv_j:e}: {e}"),
+                            // from the secant prediction, and for the long
+                            // jumps also from the last state
+                            let far = length > p.max_step;
+                            let guesses =
+                                std::iter::once(extrapolate(&states[base], &states[n - 1], t))
+                                    .chain(far.then(|| states[n - 1].clone()));
+                            for guess in guesses {
+                                let rj = newton_with(
+                                    problem,
+                                    &guess,
+                                    v0 + dv_j,
+                                    &jump_newton,
+                                    &mut linear,
+                                );
+                                if let Ok((s, ev, info)) = rj {
+                                    let m = monitor(&s);
+                                    let smooth = (s.cavity_pressure - p_lin).abs() <= tol_p
+                                        && (m - m_lin).abs()
+                                            <= 0.5 * (m_lin - m_last).abs()
+                                                + 0.05 * p.max_monitor_step;
+                                    if smooth {
+                                        jumped = Some((s, ev, info, dv_j));
+                                        break;
+                                    }
                                 }
                             }
-                            if let Ok((s, ev, info)) = rj {
-                                let m = monitor(&s);
-                                let smooth = (s.cavity_pressure - p_lin).abs() <= tol_p
-                                    && (m - m_lin).abs()
-                                        <= 0.5 * (m_lin - m_last).abs() + 0.05 * p.max_monitor_step;
-                                if smooth {
-                                    jumped = Some((s, ev, info, dv_j));
-                                    break;
-                                }
+                            if jumped.is_some() || dv_j == end {
+                                break;
                             }
                         }
                         if let Some((s, ev, info, dv_j)) = jumped {

@@ -106,6 +106,16 @@ fn geometric_ratio(h: f64, n: usize, s: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// Elements of the flat rim along the meridian (the rest of `n_along`
+/// is the dome): `round(n_along rim_share)`, at least one when `S > 0`.
+pub fn rim_elements(profile: &ShellProfile, params: &ShellMeshParams) -> usize {
+    if profile.rim > 0.0 {
+        ((params.n_along as f64 * params.rim_share).round() as usize).max(1)
+    } else {
+        0
+    }
+}
+
 /// Builds the single-shell mesh. Node sets: see [`names`]. Curves:
 /// [`names::CAVITY`] and [`names::CAVITY_WITH_RIM`], ordered from `z = 0`
 /// toward the pole (positive volume in [`crate::cavity`]).
@@ -129,11 +139,7 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
              rim_share = {rim_share} in [0, 0.5]"
         )));
     }
-    let n_rim = if profile.rim > 0.0 {
-        ((n_along as f64 * rim_share).round() as usize).max(1)
-    } else {
-        0
-    };
+    let n_rim = rim_elements(profile, params);
     let n_dome = n_along - n_rim;
     let (big_r, t) = (profile.radius, profile.thickness);
     let dome_length = profile.inner_arc_length(big_r);

@@ -434,6 +434,12 @@ impl DoubleShell {
         self.up_height
     }
 
+    /// Sets `H_d` (the up state's pole height) when the up state was found
+    /// otherwise than by [`Self::stable_states`].
+    pub fn set_half_travel(&mut self, h_d: f64) {
+        self.up_height = h_d;
+    }
+
     /// The mirror image `z -> -z` of `state` (A and B swap; the cavity
     /// pressure is kept, which is right for the stationary states at
     /// `p = 0` it is used on).
@@ -567,15 +573,270 @@ impl DoubleShell {
                 step: 0,
                 target: 0.0,
                 reason: format!(
-                    "no stable state of the released double shell found from bent guesses of                      amplitude {BENT_AMPLITUDES:?} H (last: {})",
+                    "no stable state of the released double shell found from bent guesses of \
+                     amplitude {BENT_AMPLITUDES:?} H (last: {})",
                     last_error.map_or("pole not up".to_string(), |e| e.to_string())
                 ),
             });
         };
-        let (down, _, info) = newton(&pressure, &self.mirror(&up), 0.0, &params)?;
-        iterations += info.iterations;
-        self.up_height = self.pole_height(&up);
-        Ok((up, down, iterations))
+        let (down, more) = self.with_mirror(&up, &params)?;
+        Ok((up, down, iterations + more))
+    }
+
+    /// The down state from the up state: its mirror image polished by
+    /// Newton at `p = 0`; sets `H_d`.
+    fn with_mirror(
+        &mut self,
+        up: &State,
+        params: &NewtonParams,
+    ) -> Result<(State, usize), ShellError> {
+        let pressure = self.problem.clone().with_pressure_control();
+        let (down, _, info) = newton(&pressure, &self.mirror(up), 0.0, params)?;
+        self.up_height = self.pole_height(up);
+        Ok((down, info.iterations))
+    }
+
+    /// [`Self::stable_states`] by continuation in the thickness, for thick
+    /// shells whose bent guesses all fail: the up state of the same shell
+    /// at half its thickness (from bent guesses), continued to this
+    /// shell's thickness ([`Self::continue_in_thickness`]).
+    pub fn stable_states_by_thickness(
+        &mut self,
+        newton_params: &NewtonParams,
+    ) -> Result<(State, State, usize), ShellError> {
+        let mut p = self.params;
+        p.profile.thickness *= 0.5;
+        let mut thin = DoubleShell::with_newton(p, newton_params)?;
+        let (up, _, iterations) = thin.stable_states(newton_params)?;
+        let (last, states) =
+            thin.continue_in_thickness(vec![up], self.params.profile.thickness, newton_params)?;
+        let up = self.transfer(&last, &states[0])?;
+        let mut params = *newton_params;
+        params.levenberg_marquardt = true;
+        params.stagnation_check = false;
+        params.max_iterations = params.max_iterations.max(60);
+        let pressure = self.problem.clone().with_pressure_control();
+        let (up, _, info) = newton(&pressure, &up, 0.0, &params)?;
+        let (down, more) = self.with_mirror(&up, &params)?;
+        Ok((up, down, iterations + info.iterations + more))
+    }
+
+    /// Continues stationary states at `p = 0` of this shell (e.g. its up
+    /// state, a saddle) in the half thickness `T` up or down to `target`:
+    /// at each step the shell is rebuilt (flattened and glued) at the next
+    /// thickness, every state carried over ([`Self::transfer`]) and
+    /// polished by Newton at zero cavity pressure (Levenberg-Marquardt).
+    /// Steps start at a quarter of the way, grow after easy steps and
+    /// halve on failure (down to 1/64 of the first). Returns the shell at
+    /// `target` and the states on it.
+    pub fn continue_in_thickness(
+        &self,
+        states: Vec<State>,
+        target: f64,
+        newton_params: &NewtonParams,
+    ) -> Result<(DoubleShell, Vec<State>), ShellError> {
+        let mut params = *newton_params;
+        params.max_iterations = params.max_iterations.max(60);
+        params.stagnation_check = false;
+        let mut plain = params;
+        plain.levenberg_marquardt = false;
+        params.levenberg_marquardt = true;
+        let start = self.params.profile.thickness;
+        if !(target.is_finite() && target > 0.0) {
+            return Err(ShellError::InvalidInput(format!(
+                "thickness continuation to T = {target} m"
+            )));
+        }
+        let mut current = self.clone();
+        let mut states = states;
+        let (mut t, first) = (start, 0.25 * (target - start));
+        let mut dt = first;
+        // every state carried to thickness `tn` and polished there
+        let step = |current: &DoubleShell,
+                    states: &[State],
+                    tn: f64|
+         -> Result<(DoubleShell, Vec<State>, bool), ShellError> {
+            let mut p = self.params;
+            p.profile.thickness = tn;
+            let next = DoubleShell::with_newton(p, newton_params)?;
+            let pressure = next.problem.clone().with_pressure_control();
+            let h = next.params.profile.height;
+            let mut solved = Vec::with_capacity(states.len());
+            let mut slow = false;
+            for s in states {
+                let guess = next.transfer(current, s)?;
+                let pole = current.pole_height(s);
+                // plain Newton first: damped (LM) iterations drift toward
+                // minima, and a saddle must stay a saddle
+                let (x, _, info) = newton(&pressure, &guess, 0.0, &plain)
+                    .or_else(|_| newton(&pressure, &guess, 0.0, &params))?;
+                // the same state: its pole moves little per step
+                if (next.pole_height(&x) - pole).abs() > 0.1 * h {
+                    return Err(ShellError::NoConvergence {
+                        step: 0,
+                        target: tn,
+                        reason: format!(
+                            "the state jumped (pole {:.3} -> {:.3} mm)",
+                            pole * 1e3,
+                            next.pole_height(&x) * 1e3
+                        ),
+                    });
+                }
+                slow |= info.iterations > 8;
+                solved.push(x);
+            }
+            Ok((next, solved, slow))
+        };
+        let toward = |t: f64, d: f64| {
+            if (target - (t + d)) * first.signum() <= 0.0 {
+                target
+            } else {
+                t + d
+            }
+        };
+        while (target - t) * first.signum() > 0.0 {
+            let tn = toward(t, dt);
+            match step(&current, &states, tn) {
+                Ok((next, solved, slow)) => {
+                    states = solved;
+                    current = next;
+                    t = tn;
+                    if !slow {
+                        dt *= 1.5;
+                    }
+                }
+                Err(e) => {
+                    dt *= 0.5;
+                    if dt.abs() >= first.abs() / 64.0 {
+                        continue;
+                    }
+                    // a stretch where mesh-scale modes of the compressed
+                    // surface cross zero: step over it
+                    let jumped = [0.125, 0.25, 0.5, 1.0].into_iter().find_map(|f| {
+                        let tj = toward(t, f * first);
+                        step(&current, &states, tj).ok().map(|r| (r, tj))
+                    });
+                    match jumped {
+                        Some(((next, solved, _), tj)) => {
+                            states = solved;
+                            current = next;
+                            t = tj;
+                            dt = 0.125 * first;
+                        }
+                        None => {
+                            return Err(ShellError::NoConvergence {
+                                step: 0,
+                                target: tn,
+                                reason: format!(
+                                    "continuation in the thickness stalled at T = {:.4} mm \
+                                     (from {:.4} to {:.4} mm): {e}",
+                                    t * 1e3,
+                                    start * 1e3,
+                                    target * 1e3
+                                ),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        Ok((current, states))
+    }
+
+    /// Transfers `state` of `other` (the same double shell on another
+    /// mesh, any element counts, or a nearby geometry) onto this shell's
+    /// mesh: a starting guess for Newton, so that a state found on one mesh
+    /// can be polished on a finer one without tracing the path again, or
+    /// carried along a continuation in the geometry
+    /// ([`Self::continue_in_thickness`]; the current shape is carried
+    /// over, the stress-free references are this shell's).
+    ///
+    /// Both meshes are structured (node `(i, j)`: `i` along the meridian,
+    /// `j` through one half's thickness). A node of this mesh is located in
+    /// `other`'s node-index space (through the dome's arc-length map, so
+    /// different gradings work; linearly over the rim and through the
+    /// thickness), and its current position is `other`'s Q9 interpolation
+    /// there; element pressures are `other`'s linear fields re-expanded
+    /// about this element's centre. Constrained components stay zero.
+    pub fn transfer(&self, other: &DoubleShell, state: &State) -> Result<State, ShellError> {
+        if state.displacement.len() != other.problem.mesh.nodes.len()
+            || state.element_pressure.len() != other.problem.mesh.elements.len()
+        {
+            return Err(ShellError::InvalidInput(
+                "transfer: the state does not belong to the source mesh".into(),
+            ));
+        }
+        let fine = Layout::of(self);
+        let coarse = Layout::of(other);
+        // this mesh's node-index coordinates (s, t) in the other's
+        let along = |i: usize| coarse.along_from_arc(fine.arc_of(i as f64));
+        let through = |j: f64| j * coarse.n_through as f64 / fine.n_through as f64;
+        let position = |n: usize| {
+            let x = other.problem.mesh.nodes[n];
+            let u = state.displacement[n];
+            [x[0] + u[0], x[1] + u[1]]
+        };
+        // other's glued node (i, j) of half A (b = false) or B
+        let glued = |b: bool, i: usize, j: usize| {
+            let a = i * coarse.nj + j;
+            if b && j > 0 {
+                other.mirror_node[a]
+            } else {
+                a
+            }
+        };
+        let element_at = |s: f64, n: usize| {
+            let e = ((s / 2.0).floor().max(0.0) as usize).min(n - 1);
+            (e, s - 2.0 * e as f64 - 1.0)
+        };
+        let mut out = self.flat_state.clone();
+        out.cavity_pressure = state.cavity_pressure;
+        for (n, u) in out.displacement.iter_mut().enumerate() {
+            let (b, a) = if n < self.n_half_nodes {
+                (false, n)
+            } else {
+                (true, self.mirror_node[n])
+            };
+            let (i, j) = (a / fine.nj, a % fine.nj);
+            let (ea, xi) = element_at(along(i), coarse.n_along);
+            let (eb, eta) = element_at(through(j as f64), coarse.n_through);
+            let (lx, _) = crate::element::shape::lagrange2(xi);
+            let (ly, _) = crate::element::shape::lagrange2(eta);
+            let mut x = [0.0; 2];
+            for (lj, wy) in ly.iter().enumerate() {
+                for (li, wx) in lx.iter().enumerate() {
+                    let y = position(glued(b, 2 * ea + li, 2 * eb + lj));
+                    for k in 0..2 {
+                        x[k] += wx * wy * y[k];
+                    }
+                }
+            }
+            let node = self.problem.mesh.nodes[n];
+            for k in 0..2 {
+                u[k] = if self.problem.equation(n, k).is_some() {
+                    x[k] - node[k]
+                } else {
+                    0.0
+                };
+            }
+        }
+        let n_e = self.problem.mesh.elements.len() / 2;
+        let n_e_other = other.problem.mesh.elements.len() / 2;
+        for e in 0..n_e {
+            let (ei, ej) = (e / fine.n_through, e % fine.n_through);
+            let (s_lo, s_hi) = (along(2 * ei), along(2 * ei + 2));
+            let (t_lo, t_hi) = (through(2.0 * ej as f64), through(2.0 * ej as f64 + 2.0));
+            let (ea, xi) = element_at(0.5 * (s_lo + s_hi), coarse.n_along);
+            let (eb, eta) = element_at(0.5 * (t_lo + t_hi), coarse.n_through);
+            let ec = ea * coarse.n_through + eb;
+            let (ds, dt) = (0.5 * (s_hi - s_lo), 0.5 * (t_hi - t_lo));
+            let p = state.element_pressure[ec];
+            out.element_pressure[e] = [p[0] + p[1] * xi + p[2] * eta, p[1] * ds, p[2] * dt];
+            // B's parent eta runs the other way
+            let q = state.element_pressure[ec + n_e_other];
+            out.element_pressure[e + n_e] = [q[0] + q[1] * xi - q[2] * eta, q[1] * ds, q[2] * dt];
+        }
+        Ok(out)
     }
 
     /// Strain energy of a state (J).
@@ -587,5 +848,63 @@ impl DoubleShell {
     /// The material's reference pressure (for the flat state's residual).
     pub fn reference_pressure(&self) -> f64 {
         self.problem.material.reference_pressure()
+    }
+}
+
+/// Structured layout of one half's mesh (for [`DoubleShell::transfer`]).
+struct Layout {
+    nj: usize,
+    n_along: usize,
+    n_through: usize,
+    n_dome: usize,
+    n_rim: usize,
+    grading: f64,
+}
+
+impl Layout {
+    fn of(shell: &DoubleShell) -> Self {
+        let m = shell.params.mesh;
+        let n_rim = crate::mesh::shell::rim_elements(&shell.params.profile, &m);
+        Self {
+            nj: 2 * m.n_through + 1,
+            n_along: m.n_along,
+            n_through: m.n_through,
+            n_dome: m.n_along - n_rim,
+            n_rim,
+            grading: m.grading,
+        }
+    }
+
+    fn dome_map(&self, z: f64) -> f64 {
+        z - self.grading * (2.0 * std::f64::consts::PI * z).sin() / (2.0 * std::f64::consts::PI)
+    }
+
+    /// Node index along the meridian -> "arc" coordinate: the dome's arc
+    /// fraction in `[0, 1]`, then `1 + ` the rim's index fraction.
+    fn arc_of(&self, i: f64) -> f64 {
+        let d = 2.0 * self.n_dome as f64;
+        if i <= d || self.n_rim == 0 {
+            self.dome_map((i / d).min(1.0))
+        } else {
+            1.0 + (i - d) / (2.0 * self.n_rim as f64)
+        }
+    }
+
+    /// The inverse of [`Self::arc_of`] (bisection on the monotone map).
+    fn along_from_arc(&self, a: f64) -> f64 {
+        let d = 2.0 * self.n_dome as f64;
+        if a > 1.0 {
+            return d + (a - 1.0) * 2.0 * self.n_rim as f64;
+        }
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.dome_map(mid) < a {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi) * d
     }
 }

@@ -104,6 +104,11 @@ pub struct ShellArgs {
     /// output folder
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// double shells: after the analysis, re-solve the up state and the
+    /// barrier's saddle on another mesh (N_ALONG,N_THROUGH[,GRADING];
+    /// repeatable) and report U_b there (`refinement` in the JSON)
+    #[arg(long)]
+    pub refine: Vec<String>,
     /// print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
@@ -559,6 +564,23 @@ pub struct DoubleSummary {
     pub flattening_steps: usize,
     /// flattening Newton iterations
     pub flattening_newton_iterations: usize,
+    /// `--refine`: the barrier re-solved on other meshes
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub refinement: Vec<Refinement>,
+}
+
+/// The barrier on one `--refine` mesh.
+#[derive(Debug, Clone, Serialize)]
+pub struct Refinement {
+    /// the mesh as given to `--refine`
+    pub requested: String,
+    /// what was found there, if Newton converged
+    #[serde(flatten)]
+    pub barrier: Option<shell::analysis::MeshBarrier>,
+    /// U_b there relative to the analysed mesh, minus 1
+    pub barrier_change: Option<f64>,
+    /// why it failed, if it did
+    pub error: Option<String>,
 }
 
 fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
@@ -793,6 +815,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
         pole_asymmetry_m: d.pole_asymmetry_m,
         flattening_steps: d.flattening.steps,
         flattening_newton_iterations: d.flattening.newton_iterations,
+        refinement: refine_barrier(args, &shell, &d)?,
     };
     report(
         args,
@@ -807,6 +830,88 @@ fn run_double(args: &ShellArgs) -> Result<()> {
             double: Some(extra),
         },
     )
+}
+
+/// `--refine`: the up state and the barrier's saddle transferred from the
+/// analysed mesh to each given mesh (in order of size, each from the last
+/// one that converged) and re-solved there by Newton at p = 0.
+fn refine_barrier(
+    args: &ShellArgs,
+    shell: &DoubleShell,
+    d: &shell::analysis::DoubleShellAnalysis,
+) -> Result<Vec<Refinement>> {
+    if args.refine.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut meshes = Vec::new();
+    for text in &args.refine {
+        let mut m = parse_mesh(text).with_context(|| "--refine")?;
+        if text.split(',').nth(2).is_none_or(|g| g.trim().is_empty()) {
+            m.grading = shell.params.mesh.grading;
+        }
+        meshes.push((text.clone(), m));
+    }
+    meshes.sort_by_key(|(_, m)| m.n_along * m.n_through);
+    let (Some(up), Some(saddle), Some(ub)) = (
+        d.up_state.clone(),
+        d.analysis.saddle_state.clone(),
+        d.analysis.energy_barrier_j,
+    ) else {
+        bail!("--refine: the analysed mesh found no barrier to refine");
+    };
+    let mut source = (shell.clone(), up, saddle);
+    let mut out = Vec::new();
+    for (text, mesh) in meshes {
+        let result = DoubleShell::new(DoubleShellParams {
+            mesh,
+            ..shell.params
+        })
+        .map_err(anyhow::Error::from)
+        .and_then(|mut target| {
+            let (b, up_t, sd_t) = shell::analysis::barrier_on_mesh(
+                &mut target,
+                &source.0,
+                &source.1,
+                &source.2,
+                &Default::default(),
+            )?;
+            Ok((b, (target, up_t, sd_t)))
+        });
+        match result {
+            Ok((b, next)) => {
+                if !args.json {
+                    eprintln!(
+                        "refinement {text}: U_b = {:.5} mJ ({:+.3} %), H_d = {:.4} mm, \
+                         indices up {} / saddle {} (mesh-scale modes included)",
+                        b.energy_barrier_j * 1e3,
+                        100.0 * (b.energy_barrier_j / ub - 1.0),
+                        b.half_travel_m * 1e3,
+                        b.stable_index,
+                        b.saddle_index
+                    );
+                }
+                out.push(Refinement {
+                    requested: text,
+                    barrier_change: Some(b.energy_barrier_j / ub - 1.0),
+                    barrier: Some(b),
+                    error: None,
+                });
+                source = next;
+            }
+            Err(e) => {
+                if !args.json {
+                    eprintln!("refinement {text}: failed: {e:#}");
+                }
+                out.push(Refinement {
+                    requested: text,
+                    barrier: None,
+                    barrier_change: None,
+                    error: Some(format!("{e:#}")),
+                });
+            }
+        }
+    }
+    Ok(out)
 }
 
 fn run_sphere(args: &ShellArgs) -> Result<()> {
@@ -907,6 +1012,14 @@ fn run_sphere(args: &ShellArgs) -> Result<()> {
 pub fn run(args: ShellArgs) -> Result<()> {
     // bad flags fail before any long computation
     mass(&args)?;
+    if !args.refine.is_empty() {
+        if args.kind != Kind::Double {
+            bail!("--refine re-solves a double shell's barrier; use it with --kind double");
+        }
+        for text in &args.refine {
+            parse_mesh(text).with_context(|| "--refine")?;
+        }
+    }
     match args.kind {
         Kind::Single => run_single(&args),
         Kind::Sphere => run_sphere(&args),
