@@ -24,6 +24,9 @@ pub enum ChainError {
     /// The integrator failed.
     #[error("integration failed: {0}")]
     Integrator(#[from] ode::OdeError),
+    /// A landscape could not be oriented (mirrored) for its shell.
+    #[error("landscape: {0}")]
+    Landscape(#[from] landscape::LandscapeError),
 }
 
 pub(crate) fn invalid(name: &str, value: impl ToString, why: &str) -> ChainError {

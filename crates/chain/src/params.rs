@@ -165,4 +165,54 @@ pub struct Scenario {
     pub solver: Solver,
     /// state at t = 0 if not the rest state
     pub initial: Option<InitialState>,
+    /// how a double shell's table is read by shells that start in its
+    /// second stable state
+    pub orientation: Orientation,
+}
+
+/// How a landscape whose two minima are equal but whose barrier is off
+/// the midpoint (a double shell's minimum energy path through one of its
+/// two mirror-image saddles, [`Landscape::needs_orientation`]) is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Orientation {
+    /// From the state each shell starts in (the default): the table
+    /// describes the transition away from its first stable state, so the
+    /// shells of a backward wave, which start in the second one, read it
+    /// mirrored ([`Landscape::mirrored`]). A backward wave is then the
+    /// exact mirror image of the forward one.
+    #[default]
+    InitialState,
+    /// As tabulated, whatever state the shells start in.
+    AsTabulated,
+}
+
+impl Scenario {
+    /// The scenario with every shell's landscape oriented
+    /// ([`Orientation`]): mirrored for shells that start in the second
+    /// stable state of a landscape that needs it. Unchanged otherwise.
+    pub fn oriented(&self) -> Result<Scenario, landscape::LandscapeError> {
+        let mut out = self.clone();
+        if self.orientation == Orientation::AsTabulated || self.direction == Direction::Forward {
+            return Ok(out);
+        }
+        // one mirror per distinct landscape
+        let mut done: Vec<(*const Landscape, Arc<Landscape>)> = Vec::new();
+        for shell in &mut out.shells {
+            if !shell.landscape.needs_orientation() {
+                continue;
+            }
+            let key = Arc::as_ptr(&shell.landscape);
+            let mirrored = match done.iter().find(|(k, _)| *k == key) {
+                Some((_, m)) => m.clone(),
+                None => {
+                    let m = Arc::new(shell.landscape.mirrored()?);
+                    done.push((key, m.clone()));
+                    m
+                }
+            };
+            shell.landscape = mirrored;
+        }
+        Ok(out)
+    }
 }

@@ -321,6 +321,8 @@ fn segments(sc: &Scenario) -> Vec<(f64, f64, f64)> {
 /// Simulate one scenario.
 pub fn simulate(sc: &Scenario) -> Result<ChainResult, ChainError> {
     validate(sc)?;
+    let oriented = sc.oriented()?;
+    let sc = &oriented;
     let model = Arc::new(Model::new(sc));
     let n = model.n();
     let nf = model.layout.n_free();

@@ -46,5 +46,6 @@ pub fn published(n: usize, landscape: Arc<Landscape>, direction: Direction) -> S
             ..Solver::default()
         },
         initial: None,
+        orientation: Default::default(),
     }
 }

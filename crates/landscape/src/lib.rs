@@ -381,6 +381,63 @@ impl Landscape {
         }
     }
 
+    /// The mirror image of the landscape about the midpoint of its stable
+    /// states `u_a`, `u_b`: `U_m(u) = U(u_a + u_b - u)`,
+    /// `dV_m(u) = dV(u_a) + dV(u_b) - dV(u_a + u_b - u)` (so `dV_m' > 0`
+    /// where `dV' > 0`), pressures negated. The same shell seen from its
+    /// other stable state: a double shell whose table crosses the saddle
+    /// nearer to `u_a` crosses, started at `u_b`, the mirror saddle nearer
+    /// to `u_b` ([`Self::needs_orientation`]). Tables are re-tabulated on
+    /// the mirrored nodes (the interpolant is rebuilt); the quartic is its
+    /// own mirror image; a biased law swaps its polarity.
+    pub fn mirrored(&self) -> Result<Self, LandscapeError> {
+        let (ua, ub) = self.stable;
+        let law = match &self.law {
+            Law::Quartic(_) => return Ok(self.clone()),
+            Law::Biased(b) => {
+                let polarity = match b.polarity {
+                    Polarity::Forward => Polarity::Backward,
+                    Polarity::Backward => Polarity::Forward,
+                };
+                return self.with_polarity(polarity);
+            }
+            Law::Table(t) => {
+                let d = t.data();
+                let (dva, dvb) = (self.swept_volume(ua), self.swept_volume(ub));
+                let mut metadata = d.metadata.clone();
+                metadata.insert(
+                    "mirrored".into(),
+                    format!("about u = {:.6e} m", 0.5 * (ua + ub)),
+                );
+                let data = TableData {
+                    u: d.u.iter().rev().map(|&u| ua + ub - u).collect(),
+                    energy: d.energy.iter().rev().copied().collect(),
+                    dv: d.dv.iter().rev().map(|&v| dva + dvb - v).collect(),
+                    pressure: d
+                        .pressure
+                        .as_ref()
+                        .map(|p| p.iter().rev().map(|x| -x).collect()),
+                    metadata,
+                };
+                Law::Table(Box::new(Table::new(data, t.interpolation(), &self.label)?))
+            }
+        };
+        let mut out = Landscape::new(law, format!("{} (mirrored)", self.label))?;
+        out.mass = self.mass;
+        out.stand_in = self.stand_in;
+        Ok(out)
+    }
+
+    /// Whether a shell that starts in its second stable state should use
+    /// [`Self::mirrored`]: equal minima (within 1e-4 of the barrier, a
+    /// double shell) and a barrier off the midpoint (by more than 1e-3 of
+    /// `H`), so that the table is not its own mirror image.
+    pub fn needs_orientation(&self) -> bool {
+        let h = self.half_travel();
+        self.energy_difference().abs() <= 1e-4 * self.barrier_energy().abs()
+            && (self.barrier_position() - self.midpoint()).abs() > 1e-3 * h
+    }
+
     /// The same landscape mirrored for the opposite polarity, where that
     /// makes sense (biased laws); others are returned unchanged.
     pub fn with_polarity(&self, polarity: Polarity) -> Result<Self, LandscapeError> {
@@ -403,6 +460,77 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn a_mirrored_table_is_the_mirror_image() {
+        let l = Landscape::from_spec("builtin:paper-double", None, Interpolation::Spline).unwrap();
+        assert!(
+            l.needs_orientation(),
+            "the FE table's barrier is off-centre"
+        );
+        let m = l.mirrored().unwrap();
+        let (ua, ub) = l.stable_states();
+        let (ma, mb) = m.stable_states();
+        assert_relative_eq!(ma, ua, epsilon = 1e-9 * ub);
+        assert_relative_eq!(mb, ub, epsilon = 1e-9 * ub);
+        assert_relative_eq!(
+            m.barrier_position(),
+            ua + ub - l.barrier_position(),
+            epsilon = 1e-6 * ub
+        );
+        // the top of the barrier (the two minima differ by 9e-6 U_b)
+        assert_relative_eq!(
+            m.energy(m.barrier_position()),
+            l.energy(l.barrier_position()),
+            max_relative = 1e-9
+        );
+        let (dva, dvb) = (l.swept_volume(ua), l.swept_volume(ub));
+        for k in 0..=50 {
+            let u = ua + (ub - ua) * k as f64 / 50.0;
+            let w = ua + ub - u;
+            let scale = l.barrier_energy();
+            assert!((m.energy(u) - l.energy(w)).abs() < 1e-9 * scale, "U at {u}");
+            assert!(
+                (m.force(u) + l.force(w)).abs() < 1e-6 * scale / ub,
+                "U' at {u}"
+            );
+            assert!(
+                (m.swept_volume(u) - (dva + dvb - l.swept_volume(w))).abs() < 1e-9 * dvb.abs(),
+                "dV at {u}"
+            );
+            assert!(
+                (m.swept_volume_slope(u) - l.swept_volume_slope(w)).abs() < 1e-6 * dvb.abs() / ub
+            );
+        }
+        assert_eq!(m.mass, l.mass);
+        assert!(m.label.ends_with("(mirrored)"));
+        // a symmetric law needs no orientation and is its own mirror image
+        let q = Landscape::from_spec(
+            "quartic:ks=250,h=15mm,a=1.1e-3",
+            None,
+            Interpolation::Spline,
+        )
+        .unwrap();
+        assert!(!q.needs_orientation());
+        assert_relative_eq!(q.mirrored().unwrap().energy(0.004), q.energy(0.004));
+        // a biased law swaps its polarity
+        let b = Landscape::from_spec(
+            "biased:ks=250,h=15mm,a=1.1e-3,release=2mJ,polarity=forward",
+            None,
+            Interpolation::Spline,
+        )
+        .unwrap();
+        let bm = b.mirrored().unwrap();
+        assert_relative_eq!(
+            bm.energy_difference(),
+            -b.energy_difference(),
+            max_relative = 1e-9
+        );
+        assert!(
+            !b.needs_orientation(),
+            "unequal minima: its polarity orients it"
+        );
+    }
 
     #[test]
     fn quartic_spec_with_units() {

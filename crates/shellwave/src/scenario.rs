@@ -6,7 +6,8 @@
 //!
 //! ```toml
 //! description = "..."
-//! [array]   # n, mass, beta, lt, r, pitch, p_atm, landscape, interp, coupling, outlet
+//! [array]   # n, mass, beta, lt, r, pitch, p_atm, landscape, interp, coupling, outlet,
+//!           # orientation = "initial-state"|"as-tabulated"
 //! [drive]   # excite = "tanh"|"pressure"|"none", f, t0, dp, pulse_start, pulse, from
 //! [solver]  # t_end, rtol, atol, dt_out, max_steps
 //! [[shell]] # position (1-based), landscape, mass, beta, polarity = "face"|"forward"|"backward"
@@ -121,6 +122,7 @@ pub struct ArraySection {
     pub interp: Option<String>,
     pub coupling: Option<String>,
     pub outlet: Option<String>,
+    pub orientation: Option<String>,
 }
 
 /// `[drive]`
@@ -264,6 +266,12 @@ pub struct Overrides {
     /// far end: vented | sealed
     #[arg(long)]
     pub outlet: Option<String>,
+    /// how a double shell's table (equal minima, barrier off the middle) is
+    /// read by shells that start in its second state: initial-state
+    /// (mirrored, the default: a backward wave mirrors the forward one) |
+    /// as-tabulated
+    #[arg(long)]
+    pub orientation: Option<String>,
     /// end time, e.g. 1s
     #[arg(long)]
     pub t_end: Option<String>,
@@ -317,6 +325,9 @@ impl ScenarioFile {
         }
         if o.outlet.is_some() {
             a.outlet = o.outlet.clone();
+        }
+        if o.orientation.is_some() {
+            a.orientation = o.orientation.clone();
         }
         let d = &mut self.drive;
         if o.excite.is_some() {
@@ -403,6 +414,14 @@ impl ScenarioFile {
             None | Some("vented") => Outlet::Vented,
             Some("sealed") => Outlet::Sealed,
             Some(o) => bail!("{}: '{o}' is not vented | sealed", at("outlet")),
+        };
+        let orientation = match a.orientation.as_deref() {
+            None | Some("initial-state") => chain::Orientation::InitialState,
+            Some("as-tabulated") => chain::Orientation::AsTabulated,
+            Some(o) => bail!(
+                "{}: '{o}' is not initial-state | as-tabulated",
+                at("orientation")
+            ),
         };
         let d = &self.drive;
         let dt = |field: &str| format!("{} [drive] {field}", self.origin);
@@ -508,6 +527,7 @@ impl ScenarioFile {
             excitation,
             solver,
             initial: None,
+            orientation,
         };
         chain::validate(&sc).with_context(|| format!("scenario {}", self.origin))?;
         Ok(sc)

@@ -138,6 +138,10 @@ fn bad_input_fails_cleanly_naming_the_problem() {
     let dec_spec = format!("file:{}", dec_csv.display());
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["chain", "--n", "0"], "n = 0"),
+        (
+            vec!["chain", "--orientation", "sideways"],
+            "'sideways' is not initial-state | as-tabulated",
+        ),
         (vec!["chain", "--lt=-28mm"], "'lt'"),
         (vec!["chain", "--m=-30g"], "'m (shell 1)'"),
         (vec!["chain", "--r", "25.4 furlongs"], "furlongs"),
