@@ -1,5 +1,6 @@
 //! Discrete kinks against the continuum theory, printed as a table.
-//! `cargo run --release -p shellwave --example kink_compare [BETA]`
+//! `cargo run --release -p shellwave --example kink_compare [BETA [LANDSCAPE [L_T_MM]]]`
+//! (defaults: 0, `builtin:paper-standin`, 28 mm)
 use shellwave::studies::kink_point;
 
 fn main() -> anyhow::Result<()> {
@@ -8,9 +9,22 @@ fn main() -> anyhow::Result<()> {
         .map(|s| s.parse())
         .transpose()?
         .unwrap_or(0.0);
+    let landscape = std::env::args()
+        .nth(2)
+        .unwrap_or_else(|| "builtin:paper-standin".into());
+    let lt: f64 = std::env::args()
+        .nth(3)
+        .map(|s| s.parse::<f64>())
+        .transpose()?
+        .unwrap_or(28.0)
+        * 1e-3;
+    println!(
+        "landscape {landscape}, L_t = {:.1} mm, beta = {beta} kg/s",
+        lt * 1e3
+    );
     println!("      f     E_in/Emin   c_disc   c_th   dc%    w_disc  w_th  dw%  reached  Nstop_th");
     for f in [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0] {
-        let p = kink_point("builtin:paper-standin", 0.028, f, beta, 500)?;
+        let p = kink_point(&landscape, lt, f, beta, 500)?;
         let pct = |a: Option<f64>, b: Option<f64>| match (a, b) {
             (Some(a), Some(b)) => format!("{:6.2}", 100.0 * (a - b) / b),
             _ => "     -".into(),

@@ -183,7 +183,7 @@ pub struct DampedRun {
 /// front crosses shell 2; the continuum speed c(x) starts there.
 pub fn damped_short_array(rates: &[f64]) -> Result<Vec<DampedRun>> {
     let land = Arc::new(Landscape::from_spec(
-        "builtin:default",
+        "builtin:paper-standin",
         None,
         Interpolation::Spline,
     )?);

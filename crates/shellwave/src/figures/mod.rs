@@ -73,6 +73,15 @@ pub const FIGURES: &[(&str, &str)] = &[
     ),
 ];
 
+/// What the FE tables give in the kink studies (measured with
+/// `cargo run --release -p shellwave --example kink_compare -- 0
+/// builtin:paper-double`), said in the captions of fig11 and fig13, which
+/// therefore test the theory on the analytic stand-ins.
+const FE_KINKS: &str = "On the FE tables no kink exists to compare: on builtin:double-h15-t4 the tanh \
+    drive (f = 8 to 135 1/s) carries E_in = 0.56 to 0.68 E_min and reaches 1 to 2 shells; on \
+    builtin:double-h12.5-t3 the shells leave the table (which ends 0.13 mm past each minimum) by up \
+    to 10 mm, where the paper coupling pumps energy without bound and the integrator fails.";
+
 /// Drive rates of the kink sweeps (they set E_in), 1/s.
 pub const KINK_RATES: [f64; 8] = [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0];
 /// Drive rates of the N_stop sweep, 1/s.
@@ -253,18 +262,14 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
         "fig11" => {
             let rec = out.join("records");
             let geoms = [
-                ("builtin:double-h12.5-t3", 0.028, "H,T = 12.5, 3 mm"),
-                ("builtin:double-h15-t4", 0.028, "H,T = 15, 4 mm"),
-                (
-                    "builtin:standin-h17.5-t5",
-                    0.028,
-                    "H,T = 17.5, 5 mm (stand-in)",
-                ),
+                ("builtin:standin-h12.5-t3", 0.028, "H,T = 12.5, 3 mm"),
+                ("builtin:standin-h15-t4", 0.028, "H,T = 15, 4 mm"),
+                ("builtin:standin-h17.5-t5", 0.028, "H,T = 17.5, 5 mm"),
             ];
             let tubes = [
-                ("builtin:double-h15-t4", 0.022, "L_t = 22 mm"),
-                ("builtin:double-h15-t4", 0.028, "L_t = 28 mm"),
-                ("builtin:double-h15-t4", 0.032, "L_t = 32 mm"),
+                ("builtin:standin-h15-t4", 0.022, "L_t = 22 mm"),
+                ("builtin:standin-h15-t4", 0.028, "L_t = 28 mm"),
+                ("builtin:standin-h15-t4", 0.032, "L_t = 32 mm"),
             ];
             let mut points = Vec::new();
             for (spec, lt, _) in geoms.iter().chain(tubes.iter()) {
@@ -305,12 +310,12 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                     theory::kink_versus_energy(
                         &groups,
                         false,
-                        "Kink speed (N = 500, beta = 0; FE double-shell landscapes, 17.5/5 mm: analytic stand-in)",
+                        "Kink speed (N = 500, beta = 0; analytic stand-in landscapes)",
                     )
                     .caption(format!(
                         "Largest |c_discrete/c_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.0} % for \
                          1 < E_in/E_min < 1.3 (near E_min, where w >= 5 shells, the array launches faster \
-                         kinks than the continuum predicts).",
+                         kinks than the continuum predicts). {FE_KINKS}",
                         100.0 * dev(1.3, 10.0, false),
                         100.0 * dev(1.0, 1.3, false)
                     )),
@@ -333,14 +338,15 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             crate::output::write_json(&recs, &rec_dir.join("fig12.json"))?;
             let fig = theory::velocity_versus_position(
                 &recs,
-                "Velocity along the damped array (N = 10, beta = 2.5 kg/s; FE landscape builtin:paper-double)",
+                "Velocity along the damped array (N = 10, beta = 2.5 kg/s; analytic stand-in builtin:paper-standin)",
             )
             .y_range(0.0, 1000.0)
             .caption(
                 "The last pairs accelerate at the vented end (up to 4400 shells/s, above the axis; \
                  all values in records/fig12.json). The continuum model, started from the pulse \
                  energy at shell 2, predicts the kink to stop within a few shells: in the driven \
-                 10-shell array the drive, not the kink energy, carries the wave.",
+                 10-shell array the drive, not the kink energy, carries the wave. On the FE table \
+                 builtin:paper-double the same drive switches only the driven shell.",
             );
             rendered(
                 plot::render(&fig, &out.join("fig12-velocity-position"))?,
@@ -356,7 +362,7 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
         "fig6-double" => files.extend(double::fig6_double(out)?),
         "fig13" => {
             let rec = out.join("records");
-            let spec = "builtin:default";
+            let spec = "builtin:paper-standin";
             let mut points = Vec::new();
             for beta in NSTOP_BETAS {
                 for f in NSTOP_RATES {
@@ -396,12 +402,12 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             };
             let fig = theory::n_stop(
                 &groups,
-                "N_stop versus input energy (N = 500; FE landscape builtin:paper-double)",
+                "N_stop versus input energy (N = 500; analytic stand-in builtin:paper-standin)",
             )
             .caption(format!(
                 "Discrete N_stop counted from where E_in is measured. Largest |discrete/continuum - 1|: \
                  {:.0} % for 1.15 <= E_in/E_min < 1.6, {:.0} % for 1 < E_in/E_min < 1.15 (the array \
-                 carries kinks below the continuum E_min).",
+                 carries kinks below the continuum E_min). {FE_KINKS}",
                 100.0 * dev(1.15, 1.6),
                 100.0 * dev(1.0, 1.15)
             ));
