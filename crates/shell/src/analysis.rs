@@ -1574,14 +1574,19 @@ pub(crate) fn analyse_case(
     if !mep.is_empty() {
         let mut sp = snap;
         sp.land_snaps = false;
-        let reach = 0.05 * v_ref.abs();
+        // far enough for the shells of an array to overshoot their stable
+        // states without leaving the table: up to half the cavity volume,
+        // kept up to a pole travel of H/4 beyond the end state
+        let reach = 0.5 * v_ref.abs();
         let beyond = |end: &Option<State>, dir: f64| -> Vec<LandscapePoint> {
             let Some(end) = end else { return Vec::new() };
             let offset = problem.cavity_volume(end) - v_ref;
             match trace_volume_legs(problem, end, &[dir * reach], &sp, monitor) {
                 Ok(path) => {
                     let n = path.limit_point.map_or(path.points.len(), |i| i + 1);
+                    let start = path.points.first().map_or(0.0, |p| p.monitor);
                     (1..n)
+                        .take_while(|&i| (path.points[i - 1].monitor - start).abs() < 0.25 * h)
                         .map(|i| {
                             let p = path.points[i];
                             LandscapePoint {
