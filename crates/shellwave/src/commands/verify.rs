@@ -25,7 +25,8 @@ pub struct VerifyArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// also regenerate every FE built-in landscape from the command recorded
-    /// in it and compare with the stored table (about a minute each)
+    /// in it and compare with the stored table (about a minute each), and
+    /// re-solve the array double shell's barrier on finer meshes
     #[arg(long)]
     pub builtins: bool,
 }
@@ -130,6 +131,77 @@ fn builtin_cases() -> Vec<VerificationCase> {
             }
         })
         .collect()
+}
+
+/// Largest change of the array double shell's `U_b` between the default
+/// mesh and the finer meshes of [`refinement_cases`] (issue 5).
+pub const REFINEMENT_TOLERANCE: f64 = 0.01;
+
+/// The array double shell's barrier re-solved on meshes 1.5 and 2 times
+/// finer in each direction (`shellwave shell --kind double --refine 48,6
+/// --refine 64,8`): the up state and the saddle of the default mesh are
+/// carried over and polished by Newton there.
+fn refinement_cases() -> Vec<VerificationCase> {
+    use shell::analysis::{analyse_double, barrier_on_mesh, AnalysisParams};
+    use shell::shells::{DoubleShell, DoubleShellParams};
+    use shell::verification::Bound;
+    let case = |quantity: String, value: f64, detail: String| VerificationCase {
+        name: "double shell U_b, finer meshes".into(),
+        quantity,
+        value,
+        tolerance: REFINEMENT_TOLERANCE,
+        bound: Bound::AtMost,
+        passed: value.abs() <= REFINEMENT_TOLERANCE,
+        rate: None,
+        detail,
+    };
+    let run = || -> Result<Vec<VerificationCase>> {
+        let params = DoubleShellParams::default();
+        let mut coarse = DoubleShell::new(params)?;
+        let a = analyse_double(
+            &mut coarse,
+            &AnalysisParams {
+                mep: false,
+                classify_path: false,
+                ..AnalysisParams::default()
+            },
+        )?;
+        let (Some(up), Some(saddle), Some(ub)) = (
+            a.up_state.clone(),
+            a.analysis.saddle_state.clone(),
+            a.analysis.energy_barrier_j,
+        ) else {
+            bail!("no barrier on the default mesh");
+        };
+        let mut source = (coarse, up, saddle);
+        let mut out = Vec::new();
+        for (na, nt) in [(48, 6), (64, 8)] {
+            let mut p = params;
+            p.mesh.n_along = na;
+            p.mesh.n_through = nt;
+            let mut fine = DoubleShell::new(p)?;
+            let (b, up_f, sd_f) = barrier_on_mesh(
+                &mut fine,
+                &source.0,
+                &source.1,
+                &source.2,
+                &Default::default(),
+            )?;
+            out.push(case(
+                format!("|U_b({na}x{nt}) / U_b(32x4) - 1|"),
+                (b.energy_barrier_j / ub - 1.0).abs(),
+                format!(
+                    "U_b = {:.5} mJ on 32x4, {:.5} mJ on {na}x{nt} (saddle index {})",
+                    ub * 1e3,
+                    b.energy_barrier_j * 1e3,
+                    b.saddle_index
+                ),
+            ));
+            source = (fine, up_f, sd_f);
+        }
+        Ok(out)
+    };
+    run().unwrap_or_else(|e| vec![case("re-solve".into(), f64::NAN, format!("{e:#}"))])
 }
 
 fn fmt_value(v: f64) -> String {
@@ -247,7 +319,8 @@ pub fn run(args: VerifyArgs) -> Result<()> {
     let mut report = run_report(args.quick);
     if args.builtins {
         let t0 = std::time::Instant::now();
-        let cases = builtin_cases();
+        let (mut cases, refined) = rayon::join(builtin_cases, refinement_cases);
+        cases.extend(refined);
         report.wall_s += t0.elapsed().as_secs_f64();
         report.passed &= cases.iter().all(|c| c.passed);
         report.cases.extend(cases);
