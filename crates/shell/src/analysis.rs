@@ -1937,3 +1937,43 @@ pub fn barrier_on_mesh(
     };
     Ok((record, up_t, sd_t))
 }
+
+/// [`barrier_on_mesh`] on each of `meshes` (same geometry and material as
+/// `shell`, the double shell `analysis` was made on): in order of size,
+/// each mesh started from the last one that converged (the analysed mesh
+/// first). Results come back in the order of `meshes`; an error for the
+/// whole call only when `analysis` found no barrier.
+pub fn barriers_on_meshes(
+    shell: &crate::shells::DoubleShell,
+    analysis: &DoubleShellAnalysis,
+    meshes: &[crate::mesh::shell::ShellMeshParams],
+    newton_params: &NewtonParams,
+) -> Result<Vec<Result<MeshBarrier, ShellError>>, ShellError> {
+    let (Some(up), Some(saddle)) = (&analysis.up_state, &analysis.analysis.saddle_state) else {
+        return Err(ShellError::InvalidInput(
+            "the analysed double shell has no barrier (no saddle) to re-solve".into(),
+        ));
+    };
+    let mut order: Vec<usize> = (0..meshes.len()).collect();
+    order.sort_by_key(|&i| meshes[i].n_along * meshes[i].n_through);
+    let mut out = Vec::with_capacity(meshes.len());
+    let mut source = (shell.clone(), up.clone(), saddle.clone());
+    for i in order {
+        let result = crate::shells::DoubleShell::with_newton(
+            crate::shells::DoubleShellParams {
+                mesh: meshes[i],
+                ..shell.params
+            },
+            newton_params,
+        )
+        .and_then(|mut target| {
+            let (b, up_t, sd_t) =
+                barrier_on_mesh(&mut target, &source.0, &source.1, &source.2, newton_params)?;
+            source = (target, up_t, sd_t);
+            Ok(b)
+        });
+        out.push((i, result));
+    }
+    out.sort_by_key(|(i, _)| *i);
+    Ok(out.into_iter().map(|(_, r)| r).collect())
+}

@@ -106,6 +106,12 @@ fn geometric_ratio(h: f64, n: usize, s: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The dome's arc-length fraction at parameter `z in [0, 1]` for grading
+/// `g`: `z - g sin(2 pi z) / (2 pi)` (module doc).
+pub fn dome_map(grading: f64, z: f64) -> f64 {
+    z - grading * (2.0 * PI * z).sin() / (2.0 * PI)
+}
+
 /// Elements of the flat rim along the meridian (the rest of `n_along`
 /// is the dome): `round(n_along rim_share)`, at least one when `S > 0`.
 pub fn rim_elements(profile: &ShellProfile, params: &ShellMeshParams) -> usize {
@@ -143,7 +149,7 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
     let n_dome = n_along - n_rim;
     let (big_r, t) = (profile.radius, profile.thickness);
     let dome_length = profile.inner_arc_length(big_r);
-    let dome_map = |z: f64| z - grading * (2.0 * PI * z).sin() / (2.0 * PI);
+    let dome_map = |z: f64| dome_map(grading, z);
     // abscissae of the node columns
     let mut abscissa = Vec::with_capacity(2 * n_along + 1);
     for i in 0..=2 * n_dome {

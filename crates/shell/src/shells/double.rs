@@ -876,7 +876,7 @@ impl Layout {
     }
 
     fn dome_map(&self, z: f64) -> f64 {
-        z - self.grading * (2.0 * std::f64::consts::PI * z).sin() / (2.0 * std::f64::consts::PI)
+        crate::mesh::shell::dome_map(self.grading, z)
     }
 
     /// Node index along the meridian -> "arc" coordinate: the dome's arc

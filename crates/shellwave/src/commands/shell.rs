@@ -849,36 +849,18 @@ fn refine_barrier(
         if text.split(',').nth(2).is_none_or(|g| g.trim().is_empty()) {
             m.grading = shell.params.mesh.grading;
         }
-        meshes.push((text.clone(), m));
+        meshes.push(m);
     }
-    meshes.sort_by_key(|(_, m)| m.n_along * m.n_through);
-    let (Some(up), Some(saddle), Some(ub)) = (
-        d.up_state.clone(),
-        d.analysis.saddle_state.clone(),
-        d.analysis.energy_barrier_j,
-    ) else {
+    let Some(ub) = d.analysis.energy_barrier_j else {
         bail!("--refine: the analysed mesh found no barrier to refine");
     };
-    let mut source = (shell.clone(), up, saddle);
+    let results = shell::analysis::barriers_on_meshes(shell, d, &meshes, &Default::default())
+        .context("--refine")?;
     let mut out = Vec::new();
-    for (text, mesh) in meshes {
-        let result = DoubleShell::new(DoubleShellParams {
-            mesh,
-            ..shell.params
-        })
-        .map_err(anyhow::Error::from)
-        .and_then(|mut target| {
-            let (b, up_t, sd_t) = shell::analysis::barrier_on_mesh(
-                &mut target,
-                &source.0,
-                &source.1,
-                &source.2,
-                &Default::default(),
-            )?;
-            Ok((b, (target, up_t, sd_t)))
-        });
+    for (text, result) in args.refine.iter().zip(results) {
+        let requested = text.clone();
         match result {
-            Ok((b, next)) => {
+            Ok(b) => {
                 if !args.json {
                     eprintln!(
                         "refinement {text}: U_b = {:.5} mJ ({:+.3} %), H_d = {:.4} mm, \
@@ -891,22 +873,21 @@ fn refine_barrier(
                     );
                 }
                 out.push(Refinement {
-                    requested: text,
+                    requested,
                     barrier_change: Some(b.energy_barrier_j / ub - 1.0),
                     barrier: Some(b),
                     error: None,
                 });
-                source = next;
             }
             Err(e) => {
                 if !args.json {
-                    eprintln!("refinement {text}: failed: {e:#}");
+                    eprintln!("refinement {text}: failed: {e}");
                 }
                 out.push(Refinement {
-                    requested: text,
+                    requested,
                     barrier: None,
                     barrier_change: None,
-                    error: Some(format!("{e:#}")),
+                    error: Some(e.to_string()),
                 });
             }
         }

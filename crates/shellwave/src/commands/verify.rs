@@ -142,7 +142,7 @@ pub const REFINEMENT_TOLERANCE: f64 = 0.01;
 /// --refine 64,8`): the up state and the saddle of the default mesh are
 /// carried over and polished by Newton there.
 fn refinement_cases() -> Vec<VerificationCase> {
-    use shell::analysis::{analyse_double, barrier_on_mesh, AnalysisParams};
+    use shell::analysis::{analyse_double, barriers_on_meshes, AnalysisParams};
     use shell::shells::{DoubleShell, DoubleShellParams};
     use shell::verification::Bound;
     let case = |quantity: String, value: f64, detail: String| VerificationCase {
@@ -166,27 +166,28 @@ fn refinement_cases() -> Vec<VerificationCase> {
                 ..AnalysisParams::default()
             },
         )?;
-        let (Some(up), Some(saddle), Some(ub)) = (
-            a.up_state.clone(),
-            a.analysis.saddle_state.clone(),
-            a.analysis.energy_barrier_j,
-        ) else {
+        let Some(ub) = a.analysis.energy_barrier_j else {
             bail!("no barrier on the default mesh");
         };
-        let mut source = (coarse, up, saddle);
+        let meshes = [(48, 6), (64, 8)];
+        let grids: Vec<_> = meshes
+            .iter()
+            .map(
+                |&(n_along, n_through)| shell::mesh::shell::ShellMeshParams {
+                    n_along,
+                    n_through,
+                    ..params.mesh
+                },
+            )
+            .collect();
         let mut out = Vec::new();
-        for (na, nt) in [(48, 6), (64, 8)] {
-            let mut p = params;
-            p.mesh.n_along = na;
-            p.mesh.n_through = nt;
-            let mut fine = DoubleShell::new(p)?;
-            let (b, up_f, sd_f) = barrier_on_mesh(
-                &mut fine,
-                &source.0,
-                &source.1,
-                &source.2,
-                &Default::default(),
-            )?;
+        for ((na, nt), b) in meshes.into_iter().zip(barriers_on_meshes(
+            &coarse,
+            &a,
+            &grids,
+            &Default::default(),
+        )?) {
+            let b = b?;
             out.push(case(
                 format!("|U_b({na}x{nt}) / U_b(32x4) - 1|"),
                 (b.energy_barrier_j / ub - 1.0).abs(),
@@ -197,7 +198,6 @@ fn refinement_cases() -> Vec<VerificationCase> {
                     b.saddle_index
                 ),
             ));
-            source = (fine, up_f, sd_f);
         }
         Ok(out)
     };
