@@ -29,8 +29,10 @@ enum Command {
     Figure(commands::figure::FigureArgs),
     /// Finite-element analysis of one shell: p-dV path through snap-through, stable states, landscape
     Shell(Box<commands::shell::ShellArgs>),
-    /// Bistability and energy maps of single shells over a grid of geometries (resumable, parallel)
+    /// Bistability and energy maps of single or double shells over a grid of geometries (resumable, parallel)
     Map(Box<commands::map::MapArgs>),
+    /// Regenerate every figure of the study, with an index page (index.html) and summary.json
+    Reproduce(commands::reproduce::ReproduceArgs),
     /// Run the verification cases (closed forms, finite differences, convergence rates)
     Verify(commands::verify::VerifyArgs),
 }
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Some(Command::Shell(a)) => commands::shell::run(*a),
         Some(Command::Map(a)) => commands::map::run(*a),
         Some(Command::Verify(a)) => commands::verify::run(a),
+        Some(Command::Reproduce(a)) => commands::reproduce::run(a),
         None => {
             use clap::CommandFactory;
             let _ = Cli::command().print_help();

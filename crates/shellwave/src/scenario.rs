@@ -37,6 +37,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "n12-forward",
         include_str!("../../../scenarios/n12-forward.toml"),
     ),
+    (
+        "n12-backward",
+        include_str!("../../../scenarios/n12-backward.toml"),
+    ),
     ("n10-lt22", include_str!("../../../scenarios/n10-lt22.toml")),
     (
         "n10-172kpa",

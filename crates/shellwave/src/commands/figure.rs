@@ -15,6 +15,9 @@ pub struct FigureArgs {
     /// list the figures
     #[arg(long)]
     pub list: bool,
+    /// a coarse version (coarser FE meshes, smaller maps, shorter kink runs)
+    #[arg(long)]
+    pub quick: bool,
 }
 
 /// Run the command.
@@ -31,9 +34,18 @@ pub fn run(args: FigureArgs) -> Result<()> {
     } else {
         vec![name.as_str()]
     };
+    let detail = if args.quick {
+        figures::Detail::Quick
+    } else {
+        figures::Detail::Full
+    };
     for n in names {
-        let files = figures::make(n, &args.out)?;
-        for f in files {
+        if name == "all" && figures::UNAVAILABLE.iter().any(|u| u.0 == n) {
+            eprintln!("{n}: skipped, cannot be drawn yet");
+            continue;
+        }
+        let made = figures::make_with(n, &args.out, detail)?;
+        for f in made.files {
             println!("{}", f.display());
         }
     }

@@ -2,6 +2,7 @@
 pub mod chain;
 pub mod figure;
 pub mod map;
+pub mod reproduce;
 pub mod shell;
 pub mod sweep;
 pub mod theory;

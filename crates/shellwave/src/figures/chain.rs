@@ -1,8 +1,13 @@
-//! Figures of array simulations (spec section 6, items 8 and 9), drawn
-//! from [`chain::ChainResult`] records only.
+//! Figures of array simulations (spec section 6, items 8, 9 and 14),
+//! drawn from [`chain::ChainResult`] records only.
 
+use std::path::Path;
+
+use anyhow::Result;
 use chain::{ChainResult, Direction};
 use plot::{Figure, Series, Trace, Waterfall};
+
+use super::Made;
 
 /// Shells whose landscape differs from the most common one (e.g. a tunable
 /// shell in an array of double shells), 0-based.
@@ -65,4 +70,53 @@ pub fn velocity(runs: &[(String, &ChainResult)], title: &str) -> Figure {
         fig.push(Series::line(label.clone(), x, y).with_markers().color(i));
     }
     fig
+}
+
+/// Item 14: pole-displacement histories of the 12 + 1 array with a charged
+/// tunable shell between shells 6 and 7 (its polarity facing the wave),
+/// launched from either end, against the 12-shell array without it; on the
+/// default landscape and on the analytic stand-in `builtin:paper-standin`.
+/// The tunable shell is marked. The caption and the numbers say how far
+/// each wave travels.
+pub fn fig14(out: &Path) -> Result<Made> {
+    let names = [
+        "tunable-12p1-forward",
+        "tunable-12p1-backward",
+        "n12-forward",
+        "n12-backward",
+    ];
+    let mut made = Made::default();
+    let mut travel = Vec::new();
+    for (landscape, tag) in [
+        (None, "default"),
+        (Some("builtin:paper-standin"), "standin"),
+    ] {
+        let results = super::run_scenarios_on(&names, landscape, out)?;
+        for (name, r) in names.iter().zip(&results) {
+            let title = format!(
+                "{name} on {}: u_j(t)/H{}",
+                landscape.unwrap_or("builtin:default"),
+                super::stand_in_note(r)
+            );
+            if let Some(w) = waterfall(r, &title, &special_shells(r)) {
+                made.draw_waterfall(&w, &out.join(format!("fig14-{name}-{tag}")))?;
+            }
+            made.number(
+                &format!("{name}@{tag}_reached_in_order"),
+                r.arrived_in_order,
+            );
+            made.number(&format!("{name}@{tag}_switched"), r.switched);
+            travel.push(format!(
+                "{name} ({tag}): {} of {} reached in order, {} switched",
+                r.arrived_in_order, r.n, r.switched
+            ));
+        }
+    }
+    made.captions.push(format!(
+        "How far each wave travels (tanh drive f = 43.4 1/s, beta = 2.5 kg/s; the tunable \
+         shell is the analytic stand-in builtin:tunable-standin on both arrays, because the \
+         tunable-shell FE is not built): {}.",
+        travel.join("; ")
+    ));
+    Ok(made)
 }

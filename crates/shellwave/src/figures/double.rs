@@ -19,13 +19,15 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
-use plot::{render, render_grid, Figure, Series};
+use plot::{Figure, Series};
 use rayon::prelude::*;
 use shell::analysis::{analyse_double, AnalysisParams, DoubleShellAnalysis, LandscapePoint};
 use shell::profile::ShellProfile;
 use shell::shells::{DoubleShell, DoubleShellParams};
 
 use crate::figures::shell::{map_figure, MapGrid};
+use crate::figures::{Detail, Made};
+use shell::mesh::shell::ShellMeshParams;
 
 /// `R` of the study's shells (m).
 const R: f64 = 0.0254;
@@ -46,7 +48,7 @@ const FIG3_THICKNESSES: [(f64, f64); 5] = [
 /// fig5's half thickness (m): T_total/R = 0.158.
 const FIG5_T_HALF: f64 = 2.0e-3;
 
-fn shell_params(h: f64, t_half: f64) -> Result<DoubleShellParams> {
+fn shell_params(h: f64, t_half: f64, mesh: ShellMeshParams) -> Result<DoubleShellParams> {
     let profile = ShellProfile::new(R, h, t_half, S).with_context(|| {
         format!(
             "double-shell geometry H = {:.2} mm, T_half = {:.2} mm",
@@ -57,7 +59,7 @@ fn shell_params(h: f64, t_half: f64) -> Result<DoubleShellParams> {
     Ok(DoubleShellParams {
         profile,
         shear_modulus: MU,
-        mesh: DoubleShellParams::default().mesh,
+        mesh,
     })
 }
 
@@ -79,8 +81,14 @@ fn cache_file(records: &Path, p: &DoubleShellParams) -> PathBuf {
 /// The analysis of the double shell of half thickness `t_half` and height
 /// `h`, from its record when present; otherwise computed (about 45 s) and
 /// recorded. Panics of the FE are turned into errors.
-fn analysis_for(h: f64, t_half: f64, records: &Path, who: &str) -> Result<DoubleShellAnalysis> {
-    let params = shell_params(h, t_half)?;
+fn analysis_for(
+    h: f64,
+    t_half: f64,
+    records: &Path,
+    mesh: ShellMeshParams,
+    who: &str,
+) -> Result<DoubleShellAnalysis> {
+    let params = shell_params(h, t_half, mesh)?;
     let file = cache_file(records, &params);
     if let Ok(text) = std::fs::read_to_string(&file) {
         if let Ok(a) = serde_json::from_str::<DoubleShellAnalysis>(&text) {
@@ -144,11 +152,13 @@ fn mj(x: Option<f64>) -> String {
 /// minimum energy path of each (the pressure-loaded path where there is no
 /// MEP), energy relative to the stable states against the pole height
 /// above the flat configuration.
-pub fn fig3(out: &Path) -> Result<Vec<PathBuf>> {
+pub fn fig3(out: &Path, detail: Detail) -> Result<Made> {
     let records = out.join("records");
+    let mesh = detail.double_mesh();
+    let mut made = Made::default();
     let results: Vec<Result<DoubleShellAnalysis>> = FIG3_THICKNESSES
         .par_iter()
-        .map(|&(_, t)| analysis_for(H, t, &records, "fig3"))
+        .map(|&(_, t)| analysis_for(H, t, &records, mesh, "fig3"))
         .collect();
     let mut fig = Figure::new(
         "Double shells, H/R = 0.59: energy landscapes",
@@ -189,6 +199,14 @@ pub fn fig3(out: &Path) -> Result<Vec<PathBuf>> {
             .color(i);
             fig.push(if a.mep.is_empty() { s.dashed() } else { s });
         }
+        made.number(
+            &format!("T_total={:.0}mm_U_b_J", 2.0 * t * 1e3),
+            a.energy_barrier_j,
+        );
+        made.number(
+            &format!("T_total={:.0}mm_H_d_m", 2.0 * t * 1e3),
+            d.half_travel_m,
+        );
         caption.push(format!(
             "{label}: H_d = {:.2} mm, U_b = {}, U_r = {}, U_stable = {:.2} mJ{}{}",
             d.half_travel_m * 1e3,
@@ -213,19 +231,30 @@ pub fn fig3(out: &Path) -> Result<Vec<PathBuf>> {
         .unwrap_or_default();
     let fig = fig.caption(format!(
         "FE, {support}R = 25.4 mm, H = 15 mm (H/R = 0.591), S = 20 mm, mu = 83 kPa, T_total = 2-6 mm \
-         (two halves of T_total/2), mesh 32x4 per half (uniform); energies relative to the stable \
+         (two halves of T_total/2), mesh {} per half (uniform); energies relative to the stable \
          states (U_stable: their residual-stress energy). {}.",
+        Detail::mesh_text(&mesh),
         caption.join("; ")
     ));
-    Ok(render(&fig, &out.join("fig3-double-landscapes"))?)
+    made.draw(&fig, &out.join("fig3-double-landscapes"))?;
+    Ok(made)
 }
 
 /// Item 5: `p(dV)` and `u_pole(dV)` of the double shell T_total/R = 0.158
 /// (H = 15 mm, T_half = 2 mm) along the path of the experiment, one line
 /// per leg, snaps (jumps at fixed volume) dashed.
-pub fn fig5(out: &Path) -> Result<Vec<PathBuf>> {
+pub fn fig5(out: &Path, detail: Detail) -> Result<Made> {
     let records = out.join("records");
-    let res = analysis_for(H, FIG5_T_HALF, &records, "fig5");
+    let mesh = detail.double_mesh();
+    let res = analysis_for(H, FIG5_T_HALF, &records, mesh, "fig5");
+    let mut made = Made::default();
+    if let Ok(d) = &res {
+        made.number("H_d_m", d.half_travel_m);
+        made.number("p_max_Pa", d.analysis.p_max_pa);
+        made.number("p_min_Pa", d.analysis.p_min_pa);
+        made.number("U_b_J", d.analysis.energy_barrier_j);
+        made.number("U_r_J", d.analysis.energy_release_j);
+    }
     let mut pv = Figure::new("Pressure-volume path", "dV (ml)", "p (Pa)");
     let mut uv = Figure::new(
         "Pole height",
@@ -307,10 +336,11 @@ pub fn fig5(out: &Path) -> Result<Vec<PathBuf>> {
                 uv = uv.x_range(-1.0, 1.0).y_range(-1.0, 1.0);
             }
             format!(
-                "FE, {}, mesh 32x4 per half (uniform), mu = 83 kPa; volume control, dV = cavity \
+                "FE, {}, mesh {} per half (uniform), mu = 83 kPa; volume control, dV = cavity \
                  volume change from the up state. H_d = {:.2} mm, p_max = {}, p_min = {}, U_b = {}, \
                  U_r = {}. {} path points; {}.",
                 a.support,
+                Detail::mesh_text(&mesh),
                 h_d * 1e3,
                 a.p_max_pa
                     .map(|p| format!("{p:.0} Pa"))
@@ -330,7 +360,7 @@ pub fn fig5(out: &Path) -> Result<Vec<PathBuf>> {
         }
     };
     let figs = [pv.caption(caption), uv];
-    Ok(render_grid(
+    made.draw_grid(
         &figs,
         2,
         Some(
@@ -338,29 +368,38 @@ pub fn fig5(out: &Path) -> Result<Vec<PathBuf>> {
              (R = 25.4 mm, H = 15 mm, T_half = 2 mm)",
         ),
         &out.join("fig5-double-p-dv"),
-    )?)
+    )?;
+    Ok(made)
 }
 
 /// Item 4: U_r and the bistable region of double shells over H/R x
-/// T_total/R (6 x 6).
-pub fn fig4(out: &Path) -> Result<Vec<PathBuf>> {
+/// T_total/R (6 x 6; quick: 2 x 2).
+pub fn fig4(out: &Path, detail: Detail) -> Result<Made> {
     map_figure(
         out,
-        "fig4",
+        &format!("fig4{}", detail.suffix()),
         "double",
-        MapGrid::Ratio("0.39:0.78:6", "0.078:0.236:6"),
+        MapGrid::Ratio(
+            detail.pick("0.39:0.78:6", "0.47:0.7:2"),
+            detail.pick("0.078:0.236:6", "0.1:0.2:2"),
+        ),
+        detail.double_mesh(),
         &["map_release", "map_bistability"],
     )
 }
 
 /// Item 6 for double shells: U_b, U_r and bistability over H in [10, 20] mm
-/// x T_total in [2, 6] mm (6 x 6).
-pub fn fig6_double(out: &Path) -> Result<Vec<PathBuf>> {
+/// x T_total in [2, 6] mm (6 x 6; quick: 2 x 2).
+pub fn fig6_double(out: &Path, detail: Detail) -> Result<Made> {
     map_figure(
         out,
-        "fig6-double",
+        &format!("fig6-double{}", detail.suffix()),
         "double",
-        MapGrid::Length("10mm:20mm:6", "2mm:6mm:6"),
+        MapGrid::Length(
+            detail.pick("10mm:20mm:6", "12mm:18mm:2"),
+            detail.pick("2mm:6mm:6", "3mm:5mm:2"),
+        ),
+        detail.double_mesh(),
         &["map_barrier", "map_release", "map_bistability"],
     )
 }

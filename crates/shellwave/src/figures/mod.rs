@@ -5,17 +5,20 @@
 //! records behind them (`DIR/records/*.json`).
 
 pub mod chain;
+pub mod detail;
 pub mod double;
 pub mod shell;
 pub mod shell_maps;
 pub mod theory;
+
+pub use detail::{Detail, Made};
 
 use crate::scenario::ScenarioFile;
 use ::chain::ChainResult;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Names and one-line descriptions of the figures.
 pub const FIGURES: &[(&str, &str)] = &[
@@ -48,6 +51,10 @@ pub const FIGURES: &[(&str, &str)] = &[
         "double shells: U_b, U_r and bistability over H in [10, 20] mm x T_total in [2, 6] mm (FE map, 6 x 6)",
     ),
     (
+        "fig7",
+        "tunable shell: p(dV) at pre-fills 0, 10, 20 ml (needs the tunable-shell FE: not built)",
+    ),
+    (
         "fig8",
         "u_pole,j(t) of every shell: N = 10 forward and backward, N = 12 forward; 10-25 psi pulses forward and backward",
     ),
@@ -71,7 +78,20 @@ pub const FIGURES: &[(&str, &str)] = &[
         "fig13",
         "N_stop versus E_in, N = 500, five small beta: discrete against theory",
     ),
+    (
+        "fig14",
+        "u_pole,j(t) of the 12 + 1 array with a charged tunable shell between 6 and 7, launched from either end, against the 12-shell array",
+    ),
 ];
+
+/// Figures of [`FIGURES`] that cannot be drawn yet, and why.
+pub const UNAVAILABLE: &[(&str, &str)] = &[(
+    "fig7",
+    "the tunable shell's FE (two cap shells and two water-filled cavities around a double \
+     shell, spec 1.3; issue 6, build item 1) is not built. Its stated geometry puts the caps \
+     in contact with the double shell from the first state (docs/fe.md), so it needs \
+     frictionless contact.",
+)];
 
 /// What the FE tables give in the kink studies (measured with
 /// `cargo run --release -p shellwave --example kink_compare -- 0
@@ -148,6 +168,17 @@ fn model_for(spec: &str, lt: f64) -> Result<::theory::KinkModel> {
 /// Run built-in scenarios in parallel (with a progress bar) with a time
 /// series on a fine grid; records are written to `out/records/`.
 pub fn run_scenarios(names: &[&str], out: &Path) -> Result<Vec<ChainResult>> {
+    run_scenarios_on(names, None, out)
+}
+
+/// [`run_scenarios`] with the array's landscape replaced by `landscape`
+/// (the scenarios' own special shells keep theirs); records are
+/// `out/records/NAME@LANDSCAPE.json`.
+pub fn run_scenarios_on(
+    names: &[&str],
+    landscape: Option<&str>,
+    out: &Path,
+) -> Result<Vec<ChainResult>> {
     let rec_dir = out.join("records");
     std::fs::create_dir_all(&rec_dir)
         .with_context(|| format!("cannot create {}", rec_dir.display()))?;
@@ -160,13 +191,20 @@ pub fn run_scenarios(names: &[&str], out: &Path) -> Result<Vec<ChainResult>> {
     let results: Vec<Result<ChainResult>> = names
         .par_iter()
         .map(|name| {
-            let file = ScenarioFile::load(name)?;
+            let mut file = ScenarioFile::load(name)?;
+            if let Some(l) = landscape {
+                file.array.landscape = Some(l.to_string());
+            }
             let mut sc = file.build()?;
             if sc.solver.dt_out.is_none() {
                 sc.solver.dt_out = Some(sc.solver.t_end / 1500.0);
             }
             let r = ::chain::simulate(&sc).with_context(|| format!("scenario {name}"))?;
-            crate::output::write_json(&r, &rec_dir.join(format!("{name}.json")))?;
+            let stem = match landscape {
+                Some(l) => format!("{name}@{}", l.replace([':', '/'], "_")),
+                None => name.to_string(),
+            };
+            crate::output::write_json(&r, &rec_dir.join(format!("{stem}.json")))?;
             bar.inc(1);
             bar.set_message(name.to_string());
             Ok(r)
@@ -176,13 +214,14 @@ pub fn run_scenarios(names: &[&str], out: &Path) -> Result<Vec<ChainResult>> {
     results.into_iter().collect()
 }
 
-fn rendered(paths: Vec<PathBuf>, all: &mut Vec<PathBuf>) {
-    all.extend(paths);
+/// Draw one figure by name at the study's detail; returns what it wrote.
+pub fn make(name: &str, out: &Path) -> Result<Made> {
+    make_with(name, out, Detail::Full)
 }
 
-/// Draw one figure by name; returns the files written.
-pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
+/// Draw one figure by name at a given detail; returns what it wrote.
+pub fn make_with(name: &str, out: &Path, detail: Detail) -> Result<Made> {
+    let mut made = Made::default();
     match name {
         "fig8" => {
             let names = [
@@ -202,11 +241,9 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             for (name, r) in names.iter().zip(&results) {
                 let title = format!("{name}: pole displacement u_j(t)/H{}", stand_in_note(r));
                 if let Some(w) = chain::waterfall(r, &title, &chain::special_shells(r)) {
-                    rendered(
-                        plot::render_waterfall(&w, &out.join(format!("fig8-{name}")))?,
-                        &mut files,
-                    );
+                    made.draw_waterfall(&w, &out.join(format!("fig8-{name}")))?;
                 }
+                made.number(&format!("{name}_reached_in_order"), r.arrived_in_order);
             }
         }
         "fig9" => {
@@ -225,7 +262,7 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 .collect();
             let note = results.first().map(stand_in_note).unwrap_or_default();
             let fig = chain::velocity(&runs, &format!("Wave velocity along the array{note}"));
-            rendered(plot::render(&fig, &out.join("fig9-velocity"))?, &mut files);
+            made.draw(&fig, &out.join("fig9-velocity"))?;
         }
         "fig10" => {
             let land = landscape::Landscape::from_spec(
@@ -254,10 +291,9 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 ),
                 theory::quartic_fit(&ks, &format!("Quartic fit of {}{note}", land.label)),
             ];
-            rendered(
-                plot::render_grid(&figs, 2, None, &out.join("fig10-fits"))?,
-                &mut files,
-            );
+            made.number("k_N_per_m", k.k);
+            made.number("ks_N_per_m", ks.ks);
+            made.draw_grid(&figs, 2, None, &out.join("fig10-fits"))?;
         }
         "fig11" => {
             let rec = out.join("records");
@@ -273,13 +309,13 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             ];
             let mut points = Vec::new();
             for (spec, lt, _) in geoms.iter().chain(tubes.iter()) {
-                for f in KINK_RATES {
+                for f in detail.kink_rates() {
                     points.push(KinkSpec {
                         landscape: spec.to_string(),
                         lt: *lt,
                         f,
                         beta: 0.0,
-                        n: 500,
+                        n: detail.kink_shells(),
                     });
                 }
             }
@@ -289,7 +325,9 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 for (spec, lt, label) in set.iter() {
                     let pts: Vec<_> = recs
                         .iter()
-                        .filter(|r| r.landscape == *spec && r.lt_m == *lt)
+                        .filter(|r| {
+                            r.landscape == *spec && r.lt_m == *lt && r.n == detail.kink_shells()
+                        })
                         .cloned()
                         .collect();
                     groups.push((label.to_string(), pts, model_for(spec, *lt)?));
@@ -310,7 +348,10 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                     theory::kink_versus_energy(
                         &groups,
                         false,
-                        "Kink speed (N = 500, beta = 0; analytic stand-in landscapes)",
+                        &format!(
+                            "Kink speed (N = {}, beta = 0; analytic stand-in landscapes)",
+                            detail.kink_shells()
+                        ),
                     )
                     .caption(format!(
                         "Largest |c_discrete/c_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.0} % for \
@@ -325,10 +366,11 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                         100.0 * dev(1.0, 1.3, true)
                     )),
                 ];
-                rendered(
-                    plot::render_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?,
-                    &mut files,
+                made.number(
+                    &format!("{name}_max_speed_deviation_above_1.3_E_min"),
+                    dev(1.3, 10.0, false),
                 );
+                made.draw_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?;
             }
         }
         "fig12" => {
@@ -348,42 +390,41 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                  10-shell array the drive, not the kink energy, carries the wave. On the FE table \
                  builtin:paper-double the same drive switches only the driven shell.",
             );
-            rendered(
-                plot::render(&fig, &out.join("fig12-velocity-position"))?,
-                &mut files,
-            );
+            made.draw(&fig, &out.join("fig12-velocity-position"))?;
         }
-        "fig1" => files.extend(shell::fig1(out)?),
-        "fig2" => files.extend(shell::fig2(out)?),
-        "fig6" => files.extend(shell::fig6(out)?),
-        "fig3" => files.extend(double::fig3(out)?),
-        "fig4" => files.extend(double::fig4(out)?),
-        "fig5" => files.extend(double::fig5(out)?),
-        "fig6-double" => files.extend(double::fig6_double(out)?),
+        "fig1" => made.extend(shell::fig1(out, detail)?),
+        "fig2" => made.extend(shell::fig2(out, detail)?),
+        "fig6" => made.extend(shell::fig6(out, detail)?),
+        "fig3" => made.extend(double::fig3(out, detail)?),
+        "fig4" => made.extend(double::fig4(out, detail)?),
+        "fig5" => made.extend(double::fig5(out, detail)?),
+        "fig6-double" => made.extend(double::fig6_double(out, detail)?),
+        "fig14" => made.extend(chain::fig14(out)?),
         "fig13" => {
             let rec = out.join("records");
             let spec = "builtin:paper-standin";
             let mut points = Vec::new();
-            for beta in NSTOP_BETAS {
-                for f in NSTOP_RATES {
+            for beta in detail.nstop_betas() {
+                for f in detail.nstop_rates() {
                     points.push(KinkSpec {
                         landscape: spec.into(),
                         lt: 0.028,
                         f,
                         beta,
-                        n: 500,
+                        n: detail.kink_shells(),
                     });
                 }
             }
             let recs = kink_sweep(&points, &rec.join("fig13.csv"), "fig13 N_stop")?;
             let model = model_for(spec, 0.028)?;
-            let groups: Vec<_> = NSTOP_BETAS
+            let groups: Vec<_> = detail
+                .nstop_betas()
                 .iter()
                 .map(|&b| {
                     (
                         b,
                         recs.iter()
-                            .filter(|r| r.beta_kg_per_s == b)
+                            .filter(|r| r.beta_kg_per_s == b && r.n == detail.kink_shells())
                             .cloned()
                             .collect(),
                         model,
@@ -402,7 +443,10 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
             };
             let fig = theory::n_stop(
                 &groups,
-                "N_stop versus input energy (N = 500; analytic stand-in builtin:paper-standin)",
+                &format!(
+                    "N_stop versus input energy (N = {}; analytic stand-in builtin:paper-standin)",
+                    detail.kink_shells()
+                ),
             )
             .caption(format!(
                 "Discrete N_stop counted from where E_in is measured. Largest |discrete/continuum - 1|: \
@@ -411,14 +455,20 @@ pub fn make(name: &str, out: &Path) -> Result<Vec<PathBuf>> {
                 100.0 * dev(1.15, 1.6),
                 100.0 * dev(1.0, 1.15)
             ));
-            rendered(plot::render(&fig, &out.join("fig13-nstop"))?, &mut files);
+            made.number("max_n_stop_deviation_1.15_to_1.6_E_min", dev(1.15, 1.6));
+            made.draw(&fig, &out.join("fig13-nstop"))?;
         }
-        other => bail!(
-            "unknown figure '{other}' (known: {})",
-            FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
-        ),
+        other => {
+            if let Some((_, why)) = UNAVAILABLE.iter().find(|u| u.0 == other) {
+                bail!("figure {other} cannot be drawn yet: {why}");
+            }
+            bail!(
+                "unknown figure '{other}' (known: {})",
+                FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
+            )
+        }
     }
-    Ok(files)
+    Ok(made)
 }
 
 /// " (analytic stand-in landscape)" when the run used one.

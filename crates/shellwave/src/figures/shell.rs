@@ -8,18 +8,27 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use plot::{render, Figure, Series};
+use plot::{Figure, Series};
 use shell::analysis::ShellAnalysis;
 use shell::profile::ShellProfile;
 use shell::{analyse_single, AnalysisParams, SingleShell, SingleShellParams};
 
-use crate::commands::map::{self, MapArgs};
+use crate::commands::map::{self, MapArgs, MapRecord};
+use crate::figures::{Detail, Made};
+use shell::mesh::shell::ShellMeshParams;
 
 /// `R` of the study's shells (m).
 const R: f64 = 0.0254;
 
-fn analysis_for(t: f64, records: &Path) -> Result<ShellAnalysis> {
-    let file = records.join(format!("fig1_T{:.0}um.json", t * 1e6));
+fn analysis_for(t: f64, records: &Path, mesh: ShellMeshParams) -> Result<ShellAnalysis> {
+    let file = records.join(format!(
+        "fig1_T{:.0}um_mesh{}x{}g{}r{}.json",
+        t * 1e6,
+        mesh.n_along,
+        mesh.n_through,
+        mesh.grading,
+        mesh.rim_share
+    ));
     if let Ok(text) = std::fs::read_to_string(&file) {
         if let Ok(a) = serde_json::from_str::<ShellAnalysis>(&text) {
             return Ok(a);
@@ -28,6 +37,7 @@ fn analysis_for(t: f64, records: &Path) -> Result<ShellAnalysis> {
     let profile = ShellProfile::new(R, 0.59 * R, t, 0.02).context("fig1 geometry")?;
     let shell = SingleShell::new(SingleShellParams {
         profile,
+        mesh,
         ..SingleShellParams::default()
     })?;
     eprintln!("fig1: FE analysis of H/R = 0.59, T/R = {:.4}", t / R);
@@ -44,8 +54,10 @@ fn analysis_for(t: f64, records: &Path) -> Result<ShellAnalysis> {
 }
 
 /// Item 1: `U(u_pole)` of single shells, H/R = 0.59, T/R = 0.0787 and 0.1653.
-pub fn fig1(out: &Path) -> Result<Vec<PathBuf>> {
+pub fn fig1(out: &Path, detail: Detail) -> Result<Made> {
     let records = out.join("records");
+    let mesh = detail.single_mesh();
+    let mut made = Made::default();
     let mut fig = Figure::new(
         "Single shells, H/R = 0.59: energy landscapes",
         "pole displacement u_pole (mm)",
@@ -53,7 +65,10 @@ pub fn fig1(out: &Path) -> Result<Vec<PathBuf>> {
     );
     let mut caption = Vec::new();
     for (i, t_over_r) in [0.0787, 0.1653].into_iter().enumerate() {
-        let a = analysis_for(t_over_r * R, &records)?;
+        let a = analysis_for(t_over_r * R, &records, mesh)?;
+        made.number(&format!("T/R={t_over_r}_bistable"), a.bistable);
+        made.number(&format!("T/R={t_over_r}_U_b_J"), a.energy_barrier_j);
+        made.number(&format!("T/R={t_over_r}_U_r_J"), a.energy_release_j);
         let label = format!("T/R = {t_over_r}");
         let (path, what) = if a.mep.is_empty() {
             (&a.landscape, "pressure-loaded path")
@@ -102,10 +117,12 @@ pub fn fig1(out: &Path) -> Result<Vec<PathBuf>> {
         ));
     }
     let fig = fig.caption(format!(
-        "FE, clamped rim, mesh 32x4. {}",
+        "FE, clamped rim, mesh {}. {}",
+        Detail::mesh_text(&mesh),
         caption.join("; ")
     ));
-    Ok(render(&fig, &out.join("fig1-landscapes"))?)
+    made.draw(&fig, &out.join("fig1-landscapes"))?;
+    Ok(made)
 }
 
 /// The grid of a map figure: `(H, T)` ranges as ratios to R or in lengths.
@@ -116,15 +133,17 @@ pub(crate) enum MapGrid {
     Length(&'static str, &'static str),
 }
 
-/// Runs the map of `kind` over `grid` into `DIR/records/NAME` (resumable)
-/// and copies its `stems` to `DIR/NAME-STEM.png|svg`.
+/// Runs the map of `kind` over `grid` on `mesh` into
+/// `DIR/records/NAME` (resumable) and copies its `stems` to
+/// `DIR/NAME-STEM.png|svg`; the caption counts the outcomes.
 pub(crate) fn map_figure(
     out: &Path,
     name: &str,
     kind: &str,
     grid: MapGrid,
+    mesh: ShellMeshParams,
     stems: &[&str],
-) -> Result<Vec<PathBuf>> {
+) -> Result<Made> {
     let dir = out.join("records").join(name);
     let (ratio, length) = match grid {
         MapGrid::Ratio(h, t) => (Some((h, t)), None),
@@ -139,13 +158,56 @@ pub(crate) fn map_figure(
         r: "25.4mm".into(),
         s: "20mm".into(),
         mu: "83kPa".into(),
-        mesh: None,
+        mesh: Some(format!(
+            "{},{},{}",
+            mesh.n_along, mesh.n_through, mesh.grading
+        )),
         out: dir.clone(),
         threads: None,
         retry_failed: false,
         json: false,
     })?;
-    copy_maps(&dir, out, name, stems)
+    let mut made = Made {
+        files: copy_maps(&dir, out, name, stems)?,
+        ..Made::default()
+    };
+    let records: Vec<MapRecord> = crate::sweep::read_records(&dir.join("map.csv"))?;
+    let c = map::counts(&records);
+    let finite = |f: fn(&MapRecord) -> Option<f64>| -> Vec<f64> {
+        records
+            .iter()
+            .filter_map(f)
+            .filter(|v| v.is_finite())
+            .collect()
+    };
+    let range = |v: &[f64]| match (
+        v.iter().copied().reduce(f64::min),
+        v.iter().copied().reduce(f64::max),
+    ) {
+        (Some(a), Some(b)) => format!("{a:.3e} to {b:.3e}"),
+        _ => "none".into(),
+    };
+    let ub = finite(|r| r.u_b_norm);
+    let ur = finite(|r| r.u_r_norm);
+    made.captions.push(format!(
+        "{kind} shells, {} points on mesh {} per {}: {} bistable, {} monostable, {} invalid \
+         geometry (T >= R^2/(6H)), {} failed; U_b/(mu R H T) {}, U_r/(mu R H T) {} \
+         (records/{name}/map.csv).",
+        c.total,
+        Detail::mesh_text(&mesh),
+        if kind == "double" { "half" } else { "shell" },
+        c.bistable,
+        c.monostable,
+        c.invalid_geometry,
+        c.failed,
+        range(&ub),
+        range(&ur),
+    ));
+    made.number("points", c.total);
+    made.number("bistable", c.bistable);
+    made.number("monostable", c.monostable);
+    made.number("failed", c.failed);
+    Ok(made)
 }
 
 /// Copies `DIR/STEM.png|svg` of a map run to `OUT/PREFIX-STEM.png|svg`.
@@ -163,25 +225,34 @@ fn copy_maps(from: &Path, out: &Path, prefix: &str, stems: &[&str]) -> Result<Ve
     Ok(files)
 }
 
-/// Item 2: U_r and the monostable/bistable regions over H/R x T/R (8 x 8).
-pub fn fig2(out: &Path) -> Result<Vec<PathBuf>> {
+/// Item 2: U_r and the monostable/bistable regions over H/R x T/R (8 x 8;
+/// quick: 3 x 3).
+pub fn fig2(out: &Path, detail: Detail) -> Result<Made> {
     map_figure(
         out,
-        "fig2",
+        &format!("fig2{}", detail.suffix()),
         "single",
-        MapGrid::Ratio("0.39:0.78:8", "0.04:0.24:8"),
+        MapGrid::Ratio(
+            detail.pick("0.39:0.78:8", "0.39:0.78:3"),
+            detail.pick("0.04:0.24:8", "0.04:0.24:3"),
+        ),
+        detail.single_mesh(),
         &["map_release", "map_bistability"],
     )
 }
 
 /// Item 6: U_b/(mu R H T) and U_r/(mu R H T) over H in [10, 20] mm x T in
-/// [2, 6] mm (10 x 10).
-pub fn fig6(out: &Path) -> Result<Vec<PathBuf>> {
+/// [2, 6] mm (10 x 10; quick: 3 x 3).
+pub fn fig6(out: &Path, detail: Detail) -> Result<Made> {
     map_figure(
         out,
-        "fig6",
+        &format!("fig6{}", detail.suffix()),
         "single",
-        MapGrid::Length("10mm:20mm:10", "2mm:6mm:10"),
+        MapGrid::Length(
+            detail.pick("10mm:20mm:10", "10mm:20mm:3"),
+            detail.pick("2mm:6mm:10", "2mm:6mm:3"),
+        ),
+        detail.single_mesh(),
         &["map_barrier", "map_release", "map_bistability"],
     )
 }
