@@ -626,7 +626,7 @@ fn min_gauss_jacobian(shell: &SingleShell, state: &State) -> (f64, usize, [f64; 
 fn with_thickness(shell: &SingleShell, thickness: f64) -> Result<SingleShell, ShellError> {
     let mut p = shell.params;
     p.profile.thickness = thickness;
-    SingleShell::new(p)
+    shell.rebuilt(p)
 }
 
 /// `state` of `from` carried over to `to`, the same shell with another
@@ -685,7 +685,7 @@ fn inverted_by_thickness(
 ) -> Result<BranchSearch, ShellError> {
     let profile = shell.params.profile;
     let (h, t) = (profile.height, profile.thickness);
-    let rho = profile.foot_curvature_radius();
+    let rho = shell.thickness_limit();
     let mut t0 = (THIN_START * rho).min(THIN_START_MAX * t);
     let mut start = None;
     let mut last_error = None;

@@ -374,3 +374,104 @@ fn shell_sphere_runs_and_matches_the_closed_form() {
     let csv = std::fs::read_to_string(dir.join("path.csv")).unwrap();
     assert!(csv.starts_with("dv_m3,p_Pa,p_exact_Pa,u_pole_m,U_J,stable"));
 }
+
+/// `shellwave shell --meridian FILE`: bad files are refused naming the
+/// problem; a file of the cubic's points gives the built-in shell's
+/// numbers, and the run records the meridian.
+#[test]
+fn shell_meridian_files_are_read_and_checked() {
+    let dir = std::env::temp_dir().join(format!("shellwave-meridian-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let cubic: String = std::iter::once("# the cubic dome, H = 15 mm\nr_mm,z_mm\n".to_string())
+        .chain((0..=8).map(|i| {
+            let x = i as f64 / 8.0;
+            format!(
+                "{},{}\n",
+                25.4 * x,
+                15.0 * (1.0 + 2.0 * x.powi(3) - 3.0 * x * x)
+            )
+        }))
+        .collect();
+    let good = write("cubic.csv", &cubic);
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![dir.join("none.csv").display().to_string()],
+            "cannot read the meridian file",
+        ),
+        (
+            vec![write("h.csv", "x,y\n0,1\n1,0\n")],
+            "r_m,z_m or r_mm,z_mm",
+        ),
+        (
+            vec![write("n.csv", "r_m,z_m\n0,0.01\n0.01,abc\n0.02,0\n")],
+            "'abc' is not a number",
+        ),
+        (
+            vec![write(
+                "i.csv",
+                "r_m,z_m\n0,0.01\n0.01,0.005\n0.005,0.002\n0.02,0\n",
+            )],
+            "increase strictly",
+        ),
+        (
+            vec![write("p.csv", "r_m,z_m\n0.001,0.01\n0.01,0.005\n0.02,0\n")],
+            "pole on the axis",
+        ),
+        (
+            vec![good.clone(), "--t".into(), "8mm".into()],
+            "self-intersects",
+        ),
+        (
+            vec![good.clone(), "--h".into(), "12mm".into()],
+            "cannot be used with",
+        ),
+        (
+            vec![good.clone(), "--kind".into(), "double".into()],
+            "use it with --kind single",
+        ),
+    ];
+    for (extra, expect) in &cases {
+        let mut args = vec!["shell".to_string(), "--meridian".into()];
+        args.extend(extra.iter().cloned());
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = shellwave(&refs);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(
+            err.contains(expect),
+            "{args:?}: expected '{expect}' in: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let quick = ["--mesh", "12,2", "--no-mep", "--no-classify", "--json"];
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["shell"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&quick);
+        let out = shellwave(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let out_dir = dir.join("run");
+    let a = run(&["--meridian", &good, "--out", out_dir.to_str().unwrap()]);
+    let b = run(&[]);
+    let (ua, ub) = (
+        a["energy_release_J"].as_f64().unwrap(),
+        b["energy_release_J"].as_f64().unwrap(),
+    );
+    assert!((ua / ub - 1.0).abs() < 1e-9, "U_r {ua} vs {ub}");
+    assert_eq!(a["meridian"]["points"], 9);
+    assert!((a["meridian"]["H_m"].as_f64().unwrap() - 0.015).abs() < 1e-12);
+    assert!(out_dir.join("meridian.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Mesh;
 use crate::error::ShellError;
-use crate::profile::ShellProfile;
+use crate::profile::{InnerCurve, MeridianTable, ShellProfile};
 
 /// Mesh resolution and grading.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -126,7 +126,38 @@ pub fn rim_elements(profile: &ShellProfile, params: &ShellMeshParams) -> usize {
 /// [`names::CAVITY`] and [`names::CAVITY_WITH_RIM`], ordered from `z = 0`
 /// toward the pole (positive volume in [`crate::cavity`]).
 pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<Mesh, ShellError> {
-    profile.validate().map_err(|e| invalid(e.to_string()))?;
+    single_shell_on(profile, None, params)
+}
+
+/// [`single_shell`] on the dome `dome` when given (a user's meridian whose
+/// foot radius and pole height are `profile`'s `R` and `H`; `profile`
+/// gives `T` and `S`), on `profile`'s cubic otherwise.
+pub fn single_shell_on(
+    profile: &ShellProfile,
+    dome: Option<&MeridianTable>,
+    params: &ShellMeshParams,
+) -> Result<Mesh, ShellError> {
+    let curve: &dyn InnerCurve = match dome {
+        None => {
+            profile.validate().map_err(|e| invalid(e.to_string()))?;
+            profile
+        }
+        Some(t) => {
+            profile
+                .validate_lengths()
+                .map_err(|e| invalid(e.to_string()))?;
+            let (r, h) = (t.foot_radius(), t.pole_height());
+            if (r - profile.radius).abs() > 1e-12 * r || (h - profile.height).abs() > 1e-12 * h {
+                return Err(invalid(format!(
+                    "meridian (R = {r}, H = {h}) and profile (R = {}, H = {}) disagree",
+                    profile.radius, profile.height
+                )));
+            }
+            t.check_thickness(profile.thickness)
+                .map_err(|e| invalid(e.to_string()))?;
+            t
+        }
+    };
     let ShellMeshParams {
         n_along,
         n_through,
@@ -148,7 +179,7 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
     let n_rim = rim_elements(profile, params);
     let n_dome = n_along - n_rim;
     let (big_r, t) = (profile.radius, profile.thickness);
-    let dome_length = profile.inner_arc_length(big_r);
+    let dome_length = curve.arc_length(big_r);
     let dome_map = |z: f64| dome_map(grading, z);
     // abscissae of the node columns
     let mut abscissa = Vec::with_capacity(2 * n_along + 1);
@@ -159,7 +190,7 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
         } else if i == 2 * n_dome {
             big_r
         } else {
-            profile.abscissa_at_arc_length(dome_length * dome_map(z))
+            curve.abscissa_at_arc_length(dome_length * dome_map(z))
         };
         abscissa.push(r);
     }
@@ -187,7 +218,7 @@ pub fn single_shell(profile: &ShellProfile, params: &ShellMeshParams) -> Result<
         for j in 0..nj {
             let frac = j as f64 / (nj - 1) as f64;
             nodes.push(if i <= 2 * n_dome {
-                profile.band_point(r, frac)
+                curve.band_point(r, frac, t)
             } else {
                 [r, t * frac]
             });

@@ -83,6 +83,21 @@ impl ShellProfile {
     /// Checks the parameters: all finite, `R > 0`, `H > 0`, `T > 0`, `S >= 0`,
     /// `T < R^2 / (6 H)`.
     pub fn validate(&self) -> Result<(), ShellProfileError> {
+        self.validate_lengths()?;
+        let limit = self.foot_curvature_radius();
+        if self.thickness >= limit {
+            return Err(ShellProfileError::SelfIntersecting {
+                thickness: self.thickness,
+                limit,
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks the lengths alone (all finite, `R > 0`, `H > 0`, `T > 0`,
+    /// `S >= 0`), not the cubic's self-intersection limit: for a dome of
+    /// another shape ([`super::MeridianTable::check_thickness`]).
+    pub fn validate_lengths(&self) -> Result<(), ShellProfileError> {
         for (name, value) in [
             ("R", self.radius),
             ("H", self.height),
@@ -106,13 +121,6 @@ impl ShellProfile {
                     requirement,
                 });
             }
-        }
-        let limit = self.foot_curvature_radius();
-        if self.thickness >= limit {
-            return Err(ShellProfileError::SelfIntersecting {
-                thickness: self.thickness,
-                limit,
-            });
         }
         Ok(())
     }

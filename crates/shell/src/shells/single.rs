@@ -10,6 +10,8 @@
 //! in 3D a point load, which pulls that node out as a spike until the
 //! element at the pole inverts.)
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use crate::assembly::{Problem, State};
@@ -18,8 +20,8 @@ use crate::continuation::pole::{trace_displacement_controlled, DisplacementContr
 use crate::continuation::volume::{solve_volume_controlled_observed, VolumeControlParams};
 use crate::error::ShellError;
 use crate::material::NeoHookean;
-use crate::mesh::shell::{names, single_shell, ShellMeshParams};
-use crate::profile::ShellProfile;
+use crate::mesh::shell::{names, single_shell_on, ShellMeshParams};
+use crate::profile::{InnerCurve, MeridianTable, ShellProfile};
 use crate::stability::{state_stability, Stability};
 
 /// Geometry, material, mesh and support of one single shell (SI units).
@@ -51,6 +53,9 @@ impl Default for SingleShellParams {
 pub struct SingleShell {
     /// What it was built from.
     pub params: SingleShellParams,
+    /// The dome's inner meridian when the user gave one
+    /// ([`Self::with_meridian`]); `None`: the cubic of `params.profile`.
+    pub meridian: Option<Arc<MeridianTable>>,
     /// The volume-controlled problem.
     pub problem: Problem<NeoHookean>,
 }
@@ -186,8 +191,8 @@ impl SingleShell {
                 continue;
             }
             let frac = j as f64 / (nj - 1) as f64;
-            let h = profile.inner_height(r);
-            let d = profile.inner_slope(r);
+            let h = self.inner_curve().height(r);
+            let d = self.inner_curve().slope(r);
             let s = (1.0 + d * d).sqrt();
             // mid-surface point and its mirror about z = T/2
             let mid = [r - 0.5 * t_full * d / s, h + 0.5 * t_full / s];
@@ -202,20 +207,71 @@ impl SingleShell {
 
     /// Builds mesh and problem.
     pub fn new(params: SingleShellParams) -> Result<Self, ShellError> {
+        Self::build(params, None)
+    }
+
+    /// A single shell whose dome follows a user's meridian: `params.profile`'s
+    /// `R` and `H` are replaced by the meridian's foot radius and pole
+    /// height; its `T` and `S` are kept.
+    pub fn with_meridian(
+        mut params: SingleShellParams,
+        meridian: Arc<MeridianTable>,
+    ) -> Result<Self, ShellError> {
+        params.profile.radius = meridian.foot_radius();
+        params.profile.height = meridian.pole_height();
+        Self::build(params, Some(meridian))
+    }
+
+    /// The same shell (same dome) with other parameters: `params.profile`'s
+    /// `R` and `H` are the meridian's when there is one.
+    pub fn rebuilt(&self, params: SingleShellParams) -> Result<Self, ShellError> {
+        match &self.meridian {
+            Some(m) => Self::with_meridian(params, m.clone()),
+            None => Self::new(params),
+        }
+    }
+
+    fn build(
+        params: SingleShellParams,
+        meridian: Option<Arc<MeridianTable>>,
+    ) -> Result<Self, ShellError> {
         if !(params.shear_modulus.is_finite() && params.shear_modulus > 0.0) {
             return Err(ShellError::InvalidInput(format!(
                 "shear modulus mu = {} must be positive",
                 params.shear_modulus
             )));
         }
-        let mesh = single_shell(&params.profile, &params.mesh)?;
+        let mesh = single_shell_on(&params.profile, meridian.as_deref(), &params.mesh)?;
         let problem = Problem::new(
             mesh,
             NeoHookean::new(params.shear_modulus),
             &params.support.fixed(),
             params.support.cavity_curve(),
         )?;
-        Ok(Self { params, problem })
+        Ok(Self {
+            params,
+            meridian,
+            problem,
+        })
+    }
+
+    /// The largest wall thickness the dome admits: the smallest radius of
+    /// curvature on its concave side (`R^2/(6H)` for the cubic).
+    pub fn thickness_limit(&self) -> f64 {
+        match &self.meridian {
+            Some(m) => m
+                .smallest_concave_radius()
+                .map_or(self.params.profile.foot_curvature_radius(), |(rho, _)| rho),
+            None => self.params.profile.foot_curvature_radius(),
+        }
+    }
+
+    /// The inner curve of the dome (the user's meridian or the cubic).
+    pub fn inner_curve(&self) -> &dyn InnerCurve {
+        match &self.meridian {
+            Some(m) => m.as_ref(),
+            None => &self.params.profile,
+        }
     }
 
     /// Pole displacement: area mean of `u_z` over the pole cap (as

@@ -24,7 +24,7 @@ use serde::Serialize;
 use shell::analysis::analyse_double;
 use shell::analysis::{LandscapePoint, ShellAnalysis};
 use shell::mesh::shell::ShellMeshParams;
-use shell::profile::ShellProfile;
+use shell::profile::{InnerCurve, MeridianTable, ShellProfile};
 use shell::shells::{DoubleShell, DoubleShellParams};
 use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
 use units::Dimension;
@@ -65,6 +65,11 @@ pub struct ShellArgs {
     /// base radius R of the dome
     #[arg(long, default_value = "25.4mm", allow_hyphen_values = true)]
     pub r: String,
+    /// single shells: the dome's inner meridian from a CSV file of points
+    /// (columns r_m,z_m or r_mm,z_mm; pole first at r = 0, foot last),
+    /// instead of the cubic of --h and --r (R and H are then the curve's)
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["h", "r"])]
+    pub meridian: Option<PathBuf>,
     /// width S of the flat rim
     #[arg(long, default_value = "20mm", allow_hyphen_values = true)]
     pub s: String,
@@ -228,6 +233,26 @@ pub struct ShellSummary {
     /// double shells: H_d, residual stress, the flat state
     #[serde(skip_serializing_if = "Option::is_none")]
     pub double: Option<DoubleSummary>,
+    /// the user's meridian, if the dome follows one
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub meridian: Option<MeridianSummary>,
+}
+
+/// The dome of a `--meridian` run.
+#[derive(Debug, Clone, Serialize)]
+pub struct MeridianSummary {
+    /// the file read
+    pub file: PathBuf,
+    /// its points
+    pub points: usize,
+    /// foot radius R (m)
+    #[serde(rename = "R_m")]
+    pub r_m: f64,
+    /// pole height H (m)
+    #[serde(rename = "H_m")]
+    pub h_m: f64,
+    /// the largest wall thickness it admits: the smallest concave-side radius of curvature (m)
+    pub thickness_limit_m: f64,
 }
 
 fn landscape_meta(
@@ -448,6 +473,64 @@ fn write_arc_length(
     Ok(())
 }
 
+/// Reads a meridian CSV: a header naming `r` and `z` in metres (`r_m`,
+/// `z_m`) or millimetres (`r_mm`, `z_mm`), one point per row, pole first;
+/// lines starting with `#` are comments.
+pub fn read_meridian(file: &Path) -> Result<MeridianTable> {
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("cannot read the meridian file {}", file.display()))?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let headers = rdr
+        .headers()
+        .with_context(|| format!("{}: no header line", file.display()))?
+        .clone();
+    let find = |names: &[&str]| headers.iter().position(|h| names.contains(&h));
+    let (ir, iz, scale) = match (
+        find(&["r_m"]),
+        find(&["z_m"]),
+        find(&["r_mm"]),
+        find(&["z_mm"]),
+    ) {
+        (Some(r), Some(z), _, _) => (r, z, 1.0),
+        (_, _, Some(r), Some(z)) => (r, z, 1e-3),
+        _ => bail!(
+            "{}: the header must name the columns r_m,z_m or r_mm,z_mm (found: {})",
+            file.display(),
+            headers.iter().collect::<Vec<_>>().join(",")
+        ),
+    };
+    let mut points = Vec::new();
+    for (k, rec) in rdr.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: data row {}", file.display(), k + 1))?;
+        let num = |i: usize, what: &str| -> Result<f64> {
+            let cell = rec.get(i).unwrap_or("");
+            cell.parse::<f64>().map_err(|_| {
+                anyhow::anyhow!(
+                    "{}: data row {}: {what} = '{cell}' is not a number",
+                    file.display(),
+                    k + 1
+                )
+            })
+        };
+        points.push([num(ir, "r")? * scale, num(iz, "z")? * scale]);
+    }
+    MeridianTable::new(&points).with_context(|| format!("{}", file.display()))
+}
+
+fn write_meridian(path: &Path, t: &MeridianTable) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record(["r_m", "z_m"])?;
+    for p in t.points() {
+        w.write_record([format!("{:.12e}", p[0]), format!("{:.12e}", p[1])])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
 /// The profile (`--r --h --t --s`), shear modulus and mesh (`--mesh`, else
 /// `default_mesh`) of single and double shells.
 fn inputs(
@@ -471,18 +554,62 @@ fn inputs(
 }
 
 fn run_single(args: &ShellArgs) -> Result<()> {
-    let (profile, mu, mesh) = inputs(args, ShellMeshParams::default(), "invalid shell geometry")?;
+    let (profile, mu, mesh, table) = match &args.meridian {
+        None => {
+            let (p, mu, mesh) = inputs(args, ShellMeshParams::default(), "invalid shell geometry")?;
+            (p, mu, mesh, None)
+        }
+        Some(file) => {
+            let table = read_meridian(file)?;
+            let profile = ShellProfile {
+                radius: table.foot_radius(),
+                height: table.pole_height(),
+                thickness: length(&args.t, "t")?,
+                rim: length(&args.s, "s")?,
+            };
+            profile
+                .validate_lengths()
+                .context("invalid shell geometry")?;
+            let mu = pressure(&args.mu, "mu")?;
+            let mesh = match &args.mesh {
+                Some(m) => parse_mesh(m)?,
+                None => ShellMeshParams::default(),
+            };
+            (profile, mu, mesh, Some(std::sync::Arc::new(table)))
+        }
+    };
     let support = match args.support {
         Support::ClampedRim => RimSupport::ClampedRim,
         Support::OuterEdge => RimSupport::OuterEdgeClamped,
     };
-    let shell = SingleShell::new(SingleShellParams {
+    let params = SingleShellParams {
         profile,
         shear_modulus: mu,
         mesh,
         support,
-    })
+    };
+    let shell = match &table {
+        None => SingleShell::new(params),
+        Some(t) => SingleShell::with_meridian(params, t.clone()),
+    }
     .context("cannot set up the shell")?;
+    let meridian_summary = match (&args.meridian, &table) {
+        (Some(file), Some(t)) => {
+            if let Some(dir) = &args.out {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("cannot create {}", dir.display()))?;
+                write_meridian(&dir.join("meridian.csv"), t)?;
+            }
+            Some(MeridianSummary {
+                file: file.clone(),
+                points: t.points().len(),
+                r_m: t.foot_radius(),
+                h_m: t.pole_height(),
+                thickness_limit_m: shell.thickness_limit(),
+            })
+        }
+        _ => None,
+    };
     if !args.json {
         eprintln!(
             "single shell R = {:.2} mm, H = {:.2} mm, T = {:.2} mm, S = {:.2} mm, mu = {:.1} kPa; \
@@ -520,6 +647,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
             wall_s,
             arc_length: Some(&shell),
             double: None,
+            meridian: meridian_summary,
         },
     )
 }
@@ -536,6 +664,8 @@ struct Report<'a> {
     arc_length: Option<&'a SingleShell>,
     /// double-shell extras
     double: Option<DoubleSummary>,
+    /// the user's meridian
+    meridian: Option<MeridianSummary>,
 }
 
 /// Double-shell results beyond those of a single shell.
@@ -593,6 +723,7 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
         wall_s,
         arc_length,
         double,
+        meridian,
     } = r;
     let natural_u = a.stationary.first().map_or(0.0, |s| s.energy_j);
     let inverted_u = a
@@ -649,7 +780,7 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
         }
         plots(dir, a, &mut files)?;
         crate::output::write_json(
-            &serde_json::json!({ "analysis": a, "double": double }),
+            &serde_json::json!({ "analysis": a, "double": double, "meridian": meridian }),
             &dir.join("analysis.json"),
         )?;
         files.push(dir.join("analysis.json").display().to_string());
@@ -677,6 +808,7 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
         notes: a.notes.clone(),
         files,
         double: double.clone(),
+        meridian,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -828,6 +960,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
             wall_s,
             arc_length: None,
             double: Some(extra),
+            meridian: None,
         },
     )
 }
@@ -1000,6 +1133,9 @@ pub fn run(args: ShellArgs) -> Result<()> {
         for text in &args.refine {
             parse_mesh(text).with_context(|| "--refine")?;
         }
+    }
+    if args.meridian.is_some() && args.kind != Kind::Single {
+        bail!("--meridian gives a single shell's dome; use it with --kind single");
     }
     match args.kind {
         Kind::Single => run_single(&args),
