@@ -906,12 +906,42 @@ impl TracedBranch {
     }
 }
 
+/// Receives results while an analysis runs, so that a caller can show
+/// progress and write each result at once: what was found survives a
+/// later failure or a stopped run. Every method has an empty default.
+pub trait AnalysisObserver: Sync {
+    /// A phase ended (labels as in [`ShellAnalysis::timings`]), after
+    /// `seconds`.
+    fn phase(&self, _label: &str, _seconds: f64) {}
+    /// A branch was traced from its start state: its points as path
+    /// records (`leg` 0, `snap` false, `stable` unknown).
+    fn branch(&self, _branch: Branch, _points: &[PathRecord]) {}
+    /// The experiment's path is assembled (its stability not yet
+    /// classified).
+    fn path(&self, _path: &[PathRecord]) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl AnalysisObserver for NoObserver {}
+
 /// Analyses a single shell (module doc). Fails on an invalid set-up or
 /// when the natural branch cannot be started; later failures are noted
 /// and the analysis keeps what it has.
 pub fn analyse_single(
     shell: &SingleShell,
     params: &AnalysisParams,
+) -> Result<ShellAnalysis, ShellError> {
+    analyse_single_observed(shell, params, &NoObserver)
+}
+
+/// [`analyse_single`], reporting to `observer` as it goes.
+pub fn analyse_single_observed(
+    shell: &SingleShell,
+    params: &AnalysisParams,
+    observer: &dyn AnalysisObserver,
 ) -> Result<ShellAnalysis, ShellError> {
     let profile = shell.params.profile;
     let clock = std::time::Instant::now();
@@ -926,8 +956,10 @@ pub fn analyse_single(
         natural_source: "as fabricated",
         inverted_source: "inverted state (from the mirrored shape)",
         saddle_fallback: None,
+        observer,
     };
     let timings = vec![("inverted state".to_string(), clock.elapsed().as_secs_f64())];
+    observer.phase("inverted state", clock.elapsed().as_secs_f64());
     analyse_case(&case, search, params, timings)
 }
 
@@ -953,6 +985,8 @@ pub(crate) struct Case<'a> {
     /// states: a guess of the saddle (Newton at `p = 0` polishes it), and
     /// how it was found.
     pub saddle_fallback: Option<SaddleFallback<'a>>,
+    /// Told of each result as it is found.
+    pub observer: &'a dyn AnalysisObserver,
 }
 
 /// See [`Case::saddle_fallback`].
@@ -979,9 +1013,12 @@ pub(crate) fn analyse_case(
         ..RelaxParams::default()
     };
 
+    let observer = case.observer;
     let mut clock = std::time::Instant::now();
     let mut lap = |label: &str, timings: &mut Vec<(String, f64)>| {
-        timings.push((label.to_string(), clock.elapsed().as_secs_f64()));
+        let dt = clock.elapsed().as_secs_f64();
+        timings.push((label.to_string(), dt));
+        observer.phase(label, dt);
         clock = std::time::Instant::now();
     };
     newton_iterations += search.solves;
@@ -1004,10 +1041,29 @@ pub(crate) fn analyse_case(
     let trace = |start: &State, offset: f64, end: f64, branch: Branch, land: bool| {
         let mut sp = snap;
         sp.land_snaps = land;
-        trace_volume_legs(problem, start, &[end - offset], &sp, monitor).map(|path| TracedBranch {
-            branch,
-            path,
-            offset,
+        trace_volume_legs(problem, start, &[end - offset], &sp, monitor).map(|path| {
+            let b = TracedBranch {
+                branch,
+                path,
+                offset,
+            };
+            let records: Vec<PathRecord> = (0..b.path.points.len())
+                .map(|i| {
+                    let p = b.path.points[i];
+                    PathRecord {
+                        leg: 0,
+                        branch,
+                        dv_m3: b.dv(i),
+                        p_pa: p.pressure,
+                        u_pole_m: p.monitor,
+                        energy_j: p.energy,
+                        stable: None,
+                        snap: false,
+                    }
+                })
+                .collect();
+            observer.branch(branch, &records);
+            b
         })
     };
     let n_minus = trace(&reference, 0.0, dv_min, Branch::Natural, inverted.is_none())?;
@@ -1165,6 +1221,7 @@ pub(crate) fn analyse_case(
         }
     }
 
+    observer.path(&path);
     lap("snaps", &mut timings);
     // 4. stationary states
     let mut stationary = Vec::new();
@@ -1724,7 +1781,16 @@ pub fn analyse_double(
     shell: &mut crate::shells::DoubleShell,
     params: &AnalysisParams,
 ) -> Result<DoubleShellAnalysis, ShellError> {
-    analyse_double_with(shell, params, true)
+    analyse_double_with(shell, params, true, &NoObserver)
+}
+
+/// [`analyse_double`], reporting to `observer` as it goes.
+pub fn analyse_double_observed(
+    shell: &mut crate::shells::DoubleShell,
+    params: &AnalysisParams,
+    observer: &dyn AnalysisObserver,
+) -> Result<DoubleShellAnalysis, ShellError> {
+    analyse_double_with(shell, params, true, observer)
 }
 
 /// The saddle of a double shell whose branches give none: the same shell
@@ -1743,7 +1809,7 @@ fn saddle_by_thickness(
         classify_path: false,
         ..*params
     };
-    let a = analyse_double_with(&mut thin, &thin_params, false)?;
+    let a = analyse_double_with(&mut thin, &thin_params, false, &NoObserver)?;
     let Some(saddle) = a.analysis.saddle_state else {
         return Err(ShellError::NoConvergence {
             step: 0,
@@ -1770,6 +1836,7 @@ fn analyse_double_with(
     shell: &mut crate::shells::DoubleShell,
     params: &AnalysisParams,
     fallback: bool,
+    observer: &dyn AnalysisObserver,
 ) -> Result<DoubleShellAnalysis, ShellError> {
     let clock = std::time::Instant::now();
     let pressure = shell.problem.clone().with_pressure_control();
@@ -1837,8 +1904,10 @@ fn analyse_double_with(
         } else {
             None
         },
+        observer,
     };
     let timings = vec![("stable states".to_string(), clock.elapsed().as_secs_f64())];
+    observer.phase("stable states", clock.elapsed().as_secs_f64());
     let analysis = analyse_case(&case, search, params, timings)?;
     Ok(DoubleShellAnalysis {
         analysis,

@@ -30,7 +30,10 @@ pub mod stability;
 pub mod tensor;
 pub mod verification;
 
-pub use analysis::{analyse_single, AnalysisParams, ShellAnalysis};
+pub use analysis::{
+    analyse_single, analyse_single_observed, AnalysisObserver, AnalysisParams, NoObserver,
+    ShellAnalysis,
+};
 pub use assembly::{Problem, State};
 pub use constraints::RimSupport;
 pub use continuation::{

@@ -197,3 +197,55 @@ fn snap_landed_by_relaxation_matches_the_inverted_branch() {
     // volumes differ by the overshoot choice; poles agree to 2 % of H
     assert!((w_relax - landed.u_pole_m).abs() < 0.02 * 0.015);
 }
+
+/// An observer hears every phase in order, each traced branch, and the
+/// assembled path before the analysis returns; what it heard is what the
+/// analysis returns.
+#[test]
+fn an_observer_is_told_each_result_as_it_is_found() {
+    use shell::analysis::PathRecord;
+    use shell::{analyse_single_observed, AnalysisObserver};
+    use std::sync::Mutex;
+
+    #[derive(Default)]
+    struct Recorder {
+        phases: Mutex<Vec<String>>,
+        branches: Mutex<Vec<(Branch, usize)>>,
+        path: Mutex<Vec<PathRecord>>,
+    }
+    impl AnalysisObserver for Recorder {
+        fn phase(&self, label: &str, seconds: f64) {
+            assert!(seconds >= 0.0);
+            self.phases.lock().unwrap().push(label.to_string());
+        }
+        fn branch(&self, branch: Branch, points: &[PathRecord]) {
+            self.branches.lock().unwrap().push((branch, points.len()));
+        }
+        fn path(&self, path: &[PathRecord]) {
+            *self.path.lock().unwrap() = path.to_vec();
+        }
+    }
+    let shell = coarse();
+    let rec = Recorder::default();
+    let params = AnalysisParams {
+        mep: false,
+        classify_path: false,
+        ..AnalysisParams::default()
+    };
+    let a = analyse_single_observed(&shell, &params, &rec).unwrap();
+    let phases = rec.phases.lock().unwrap().clone();
+    let labels: Vec<String> = a.timings.iter().map(|t| t.0.clone()).collect();
+    assert_eq!(phases, labels, "phases as in the timings, in order");
+    let branches = rec.branches.lock().unwrap().clone();
+    assert_eq!(branches.len(), 4, "N-, N+, I+, I-: {branches:?}");
+    assert_eq!(
+        branches.iter().filter(|b| b.0 == Branch::Natural).count(),
+        2
+    );
+    assert!(branches.iter().all(|b| b.1 > 2));
+    let heard = rec.path.lock().unwrap().clone();
+    assert_eq!(heard.len(), a.path.len());
+    for (h, p) in heard.iter().zip(&a.path) {
+        assert_eq!((h.dv_m3, h.p_pa, h.leg), (p.dv_m3, p.p_pa, p.leg));
+    }
+}

@@ -473,5 +473,9 @@ fn shell_meridian_files_are_read_and_checked() {
     assert_eq!(a["meridian"]["points"], 9);
     assert!((a["meridian"]["H_m"].as_f64().unwrap() - 0.015).abs() < 1e-12);
     assert!(out_dir.join("meridian.csv").exists());
+    // branches are written as they are traced
+    let branches = std::fs::read_to_string(out_dir.join("branches.csv")).unwrap();
+    assert!(branches.starts_with("branch,dv_m3,p_Pa,u_pole_m,U_J"));
+    assert!(branches.contains("\nnatural,") && branches.contains("\ninverted,"));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -21,12 +21,15 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use plot::{render, Figure, Series};
 use serde::Serialize;
-use shell::analysis::analyse_double;
+use shell::analysis::{analyse_double_observed, Branch, PathRecord};
 use shell::analysis::{LandscapePoint, ShellAnalysis};
 use shell::mesh::shell::ShellMeshParams;
 use shell::profile::{InnerCurve, MeridianTable, ShellProfile};
 use shell::shells::{DoubleShell, DoubleShellParams};
-use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
+use shell::{
+    analyse_single_observed, AnalysisObserver, AnalysisParams, RimSupport, SingleShell,
+    SingleShellParams,
+};
 use units::Dimension;
 
 /// Which shell.
@@ -323,12 +326,16 @@ fn write_landscape(
 }
 
 fn write_path_csv(path: &Path, a: &ShellAnalysis) -> Result<()> {
+    write_path_records(path, &a.path)
+}
+
+fn write_path_records(path: &Path, records: &[PathRecord]) -> Result<()> {
     let mut w =
         csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record([
         "dv_m3", "p_Pa", "u_pole_m", "U_J", "stable", "leg", "branch", "snap",
     ])?;
-    for r in &a.path {
+    for r in records {
         w.write_record([
             format!("{:.9e}", r.dv_m3),
             format!("{:.6e}", r.p_pa),
@@ -471,6 +478,113 @@ fn write_arc_length(
         );
     }
     Ok(())
+}
+
+/// Shows the analysis's phases on stderr (unless `--json`) and writes
+/// its results as they come, so that a failure or a stopped run keeps
+/// them: every traced branch is appended to `DIR/branches.csv`, and the
+/// experiment's path goes to `DIR/path.csv` as soon as it is assembled
+/// (rewritten with its stability at the end).
+struct Streamer {
+    dir: Option<PathBuf>,
+    show: bool,
+    started: Instant,
+    branches: std::sync::Mutex<Option<csv::Writer<std::fs::File>>>,
+    written: std::sync::Mutex<Vec<String>>,
+}
+
+impl Streamer {
+    fn new(args: &ShellArgs) -> Result<Self> {
+        if let Some(dir) = &args.out {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        Ok(Self {
+            dir: args.out.clone(),
+            show: !args.json,
+            started: Instant::now(),
+            branches: std::sync::Mutex::new(None),
+            written: std::sync::Mutex::new(Vec::new()),
+        })
+    }
+
+    /// `" (kept: FILES)"` for an error message, or `""`.
+    fn kept(&self) -> String {
+        let w = self.written.lock().map(|w| w.clone()).unwrap_or_default();
+        if w.is_empty() {
+            String::new()
+        } else {
+            format!(" (what was found so far is kept in {})", w.join(" and "))
+        }
+    }
+
+    fn note_written(&self, file: &Path) {
+        if let Ok(mut w) = self.written.lock() {
+            let f = file.display().to_string();
+            if !w.contains(&f) {
+                w.push(f);
+            }
+        }
+    }
+
+    fn append_branch(&self, branch: Branch, points: &[PathRecord]) -> Result<()> {
+        let Some(dir) = &self.dir else {
+            return Ok(());
+        };
+        let file = dir.join("branches.csv");
+        let mut guard = self
+            .branches
+            .lock()
+            .map_err(|_| anyhow::anyhow!("branch writer poisoned"))?;
+        if guard.is_none() {
+            let mut w = csv::Writer::from_path(&file)
+                .with_context(|| format!("cannot write {}", file.display()))?;
+            w.write_record(["branch", "dv_m3", "p_Pa", "u_pole_m", "U_J"])?;
+            *guard = Some(w);
+        }
+        if let Some(w) = guard.as_mut() {
+            for r in points {
+                w.write_record([
+                    format!("{branch:?}").to_lowercase(),
+                    format!("{:.9e}", r.dv_m3),
+                    format!("{:.6e}", r.p_pa),
+                    format!("{:.9e}", r.u_pole_m),
+                    format!("{:.9e}", r.energy_j),
+                ])?;
+            }
+            w.flush()?;
+        }
+        self.note_written(&file);
+        Ok(())
+    }
+}
+
+impl AnalysisObserver for Streamer {
+    fn phase(&self, label: &str, seconds: f64) {
+        if self.show {
+            eprintln!(
+                "  {label}: {seconds:.1} s (elapsed {:.1} s)",
+                self.started.elapsed().as_secs_f64()
+            );
+        }
+    }
+
+    fn branch(&self, branch: Branch, points: &[PathRecord]) {
+        if let Err(e) = self.append_branch(branch, points) {
+            eprintln!("warning: cannot record the {branch:?} branch: {e:#}");
+        }
+    }
+
+    fn path(&self, path: &[PathRecord]) {
+        let Some(dir) = &self.dir else {
+            return;
+        };
+        let file = dir.join("path.csv");
+        match write_path_records(&file, path) {
+            Ok(()) => self.note_written(&file),
+            Err(e) => eprintln!("warning: cannot write the path so far: {e:#}"),
+        }
+    }
 }
 
 /// Reads a meridian CSV: a header naming `r` and `z` in metres (`r_m`,
@@ -626,15 +740,17 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         );
     }
     let t0 = Instant::now();
-    let a = analyse_single(
+    let streamer = Streamer::new(args)?;
+    let a = analyse_single_observed(
         &shell,
         &AnalysisParams {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
             ..AnalysisParams::default()
         },
+        &streamer,
     )
-    .context("the shell analysis failed")?;
+    .with_context(|| format!("the shell analysis failed{}", streamer.kept()))?;
     let wall_s = t0.elapsed().as_secs_f64();
     report(
         args,
@@ -747,6 +863,9 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
             .join(" ");
         write_path_csv(&dir.join("path.csv"), a)?;
         files.push(dir.join("path.csv").display().to_string());
+        if dir.join("branches.csv").exists() {
+            files.push(dir.join("branches.csv").display().to_string());
+        }
         write_stationary(&dir.join("stationary.csv"), a)?;
         files.push(dir.join("stationary.csv").display().to_string());
         if !a.mep.is_empty() {
@@ -926,15 +1045,17 @@ fn run_double(args: &ShellArgs) -> Result<()> {
         );
     }
     let t0 = Instant::now();
-    let d = analyse_double(
+    let streamer = Streamer::new(args)?;
+    let d = analyse_double_observed(
         &mut shell,
         &AnalysisParams {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
             ..AnalysisParams::default()
         },
+        &streamer,
     )
-    .context("the double-shell analysis failed")?;
+    .with_context(|| format!("the double-shell analysis failed{}", streamer.kept()))?;
     let wall_s = t0.elapsed().as_secs_f64();
     let extra = DoubleSummary {
         total_thickness_m: 2.0 * profile.thickness,
