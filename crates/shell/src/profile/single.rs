@@ -16,7 +16,7 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::element::quadrature::gauss3;
+use super::InnerCurve;
 
 /// Invalid profile parameters, naming the parameter.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -64,9 +64,6 @@ pub struct ShellProfile {
     /// Rim width `S`.
     pub rim: f64,
 }
-
-/// Composite 3-point Gauss panels used by the arc-length helpers.
-const ARC_PANELS: usize = 64;
 
 impl ShellProfile {
     /// The fabricated shell of spec 1.1, in metres: R = 25.4 mm, H = 15 mm,
@@ -194,17 +191,7 @@ impl ShellProfile {
     /// `s(r) = int_0^r sqrt(1 + h'^2) dr` (composite Gauss, exact to round-off
     /// for smooth integrands at this panel count).
     pub fn inner_arc_length(&self, r: f64) -> f64 {
-        let rd = r.min(self.radius).max(0.0);
-        let mut s = 0.0;
-        let w = rd / ARC_PANELS as f64;
-        for k in 0..ARC_PANELS {
-            let a = k as f64 * w;
-            for (x, g) in gauss3() {
-                let d = self.inner_slope(a + 0.5 * w * (x + 1.0));
-                s += 0.5 * w * g * (1.0 + d * d).sqrt();
-            }
-        }
-        s + (r - self.radius).max(0.0)
+        InnerCurve::arc_length(self, r)
     }
 
     /// Total inner arc length from the pole to the rim edge.
@@ -215,23 +202,7 @@ impl ShellProfile {
     /// Abscissa `r` of the inner point at arc length `s` from the pole
     /// (bisection then Newton on [`Self::inner_arc_length`]).
     pub fn abscissa_at_arc_length(&self, s: f64) -> f64 {
-        let dome = self.inner_arc_length(self.radius);
-        if s >= dome {
-            return self.radius + (s - dome);
-        }
-        if s <= 0.0 {
-            return 0.0;
-        }
-        let mut r = s / dome * self.radius;
-        for _ in 0..50 {
-            let d = self.inner_slope(r);
-            let step = (self.inner_arc_length(r) - s) / (1.0 + d * d).sqrt();
-            r = (r - step).clamp(0.0, self.radius);
-            if step.abs() <= 1e-15 * self.radius {
-                break;
-            }
-        }
-        r
+        InnerCurve::abscissa_at_arc_length(self, s)
     }
 
     /// Undeformed cavity volume `int_0^R 2 pi r h(r) dr = 0.3 pi H R^2`.

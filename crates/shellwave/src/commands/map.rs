@@ -338,8 +338,8 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
             }
         }
     };
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
-        Ok(Ok(a)) => {
+    match crate::catch_panic(|| run().map_err(anyhow::Error::from)) {
+        Ok(a) => {
             rec.status = MapStatus::Ok;
             rec.bistable = Some(a.bistable);
             rec.u_b_j = finite(a.energy_barrier_j);
@@ -369,15 +369,7 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
                 );
             }
         }
-        Ok(Err(e)) => rec.message = one_line(&format!("analysis failed: {e}")),
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            rec.message = one_line(&format!("analysis panicked: {what}"));
-        }
+        Err(e) => rec.message = one_line(&format!("analysis failed: {e}")),
     }
     rec.wall_s = start.elapsed().as_secs_f64();
     rec

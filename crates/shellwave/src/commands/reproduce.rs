@@ -25,7 +25,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::figures::{self, Detail, FIGURES};
@@ -228,15 +228,7 @@ fn draw(name: &str, description: &str, out: &Path, detail: Detail) -> Entry {
         return entry;
     }
     let t0 = Instant::now();
-    let run = || figures::make_with(name, out, detail);
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|p| {
-        let msg = p
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_else(|| "unknown panic".into());
-        Err(anyhow!("panicked: {msg}"))
-    });
+    let result = crate::catch_panic(|| figures::make_with(name, out, detail));
     entry.wall_s = t0.elapsed().as_secs_f64();
     match result {
         Ok(made) => {

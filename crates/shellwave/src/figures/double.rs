@@ -18,7 +18,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use plot::{Figure, Series};
 use rayon::prelude::*;
 use shell::analysis::{analyse_double, AnalysisParams, DoubleShellAnalysis, LandscapePoint};
@@ -114,14 +114,7 @@ fn analysis_for(
         .context("the double-shell analysis failed")?;
         Ok(a)
     };
-    let a = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|p| {
-        let msg = p
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_else(|| "unknown panic".into());
-        Err(anyhow!("the double-shell analysis panicked: {msg}"))
-    })?;
+    let a = crate::catch_panic(run)?;
     std::fs::create_dir_all(records)?;
     crate::output::write_json(&a, &file)?;
     Ok(a)
