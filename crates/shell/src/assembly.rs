@@ -141,6 +141,19 @@ pub struct Problem<M> {
     dof_map: Vec<Option<usize>>,
     n_free: usize,
     control: Control,
+    base_contact: Option<BaseContact>,
+}
+
+/// Nodes kept above the rigid base `z = 0` by a penalty
+/// ([`Problem::with_base_contact`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaseContact {
+    /// The nodes.
+    pub nodes: Vec<usize>,
+    /// Their tributary areas (m^2).
+    pub weights: Vec<f64>,
+    /// Penalty `k` (Pa/m): contact pressure per unit penetration.
+    pub stiffness: f64,
 }
 
 impl<M: Material> Problem<M> {
@@ -193,6 +206,7 @@ impl<M: Material> Problem<M> {
             dof_map,
             n_free,
             control: Control::Volume,
+            base_contact: None,
         })
     }
 
@@ -248,6 +262,41 @@ impl<M: Material> Problem<M> {
                 "displacement control on unknown node set {set:?} or component {component}"
             )));
         }
+        let (nodes, mut weights, area) = self.surface_weights(set, curve)?;
+        for c in &mut weights {
+            *c /= area;
+        }
+        if !nodes
+            .iter()
+            .zip(&weights)
+            .any(|(&n, &c)| c != 0.0 && self.dof_map[2 * n + component].is_some())
+        {
+            return Err(ShellError::InvalidInput(format!(
+                "surface patch of {set:?} has no free dof of component {component} to control"
+            )));
+        }
+        self.control = Control::MeanDisplacement {
+            nodes,
+            weights,
+            component,
+        };
+        Ok(self)
+    }
+
+    /// Tributary areas `int N_a dA` (`dA = 2 pi r ds` on the reference) of
+    /// the nodes of `set` over the segments of the mesh curve `curve` whose
+    /// three nodes all lie in `set`, and the patch area. Fails if the set is
+    /// unknown or no segment lies in it.
+    fn surface_weights(
+        &self,
+        set: &str,
+        curve: &str,
+    ) -> Result<(Vec<usize>, Vec<f64>, f64), ShellError> {
+        if !self.mesh.node_sets.contains_key(set) {
+            return Err(ShellError::InvalidInput(format!(
+                "unknown node set {set:?}"
+            )));
+        }
         let nodes = self.mesh.node_set(set).to_vec();
         let mut weights = vec![0.0; nodes.len()];
         let rule = gauss3();
@@ -280,24 +329,47 @@ impl<M: Material> Problem<M> {
                 "no segment of curve {curve:?} lies in node set {set:?}"
             )));
         }
-        for c in &mut weights {
-            *c /= area;
-        }
-        if !nodes
-            .iter()
-            .zip(&weights)
-            .any(|(&n, &c)| c != 0.0 && self.dof_map[2 * n + component].is_some())
-        {
+        Ok((nodes, weights, area))
+    }
+
+    /// The same problem with the nodes of `set` kept above the rigid plane
+    /// `z = 0` (frictionless, unilateral) by a penalty: the energy
+    /// `k/2 sum_a A_a min(z_a, 0)^2` with `A_a` the nodes' tributary areas
+    /// over the segments of `curve` in `set` (so `k min(z, 0)` is the contact
+    /// pressure, in Pa) and `k = stiffness`.
+    pub fn with_base_contact(
+        mut self,
+        set: &str,
+        curve: &str,
+        stiffness: f64,
+    ) -> Result<Self, ShellError> {
+        if !(stiffness.is_finite() && stiffness > 0.0) {
             return Err(ShellError::InvalidInput(format!(
-                "surface patch of {set:?} has no free dof of component {component} to control"
+                "base contact stiffness {stiffness} must be positive"
             )));
         }
-        self.control = Control::MeanDisplacement {
+        let (nodes, weights, _) = self.surface_weights(set, curve)?;
+        self.base_contact = Some(BaseContact {
             nodes,
             weights,
-            component,
-        };
+            stiffness,
+        });
         Ok(self)
+    }
+
+    /// The base contact, if any ([`Self::with_base_contact`]).
+    pub fn base_contact(&self) -> Option<&BaseContact> {
+        self.base_contact.as_ref()
+    }
+
+    /// The largest penetration of the base (m; 0 if none or no contact).
+    pub fn base_penetration(&self, state: &State) -> f64 {
+        self.base_contact.as_ref().map_or(0.0, |c| {
+            c.nodes
+                .iter()
+                .map(|&n| -(self.mesh.nodes[n][1] + state.displacement[n][1]))
+                .fold(0.0, f64::max)
+        })
     }
 
     /// The same problem under volume control.
@@ -532,6 +604,25 @@ impl<M: Material> Problem<M> {
                     for q in 0..PRESSURE_DOFS {
                         k.push(*i, peq(q), out.k_up[d1][q]);
                         k.push(peq(q), *i, out.k_up[d1][q]);
+                    }
+                }
+            }
+        }
+        if let Some(c) = &self.base_contact {
+            for (&node, &w) in c.nodes.iter().zip(&c.weights) {
+                let z = self.mesh.nodes[node][1] + state.displacement[node][1];
+                // a node on the base (z = 0) counts as in contact in the
+                // tangent (the one-sided derivative from below): Newton
+                // from a state resting on the base then keeps it there
+                // unless the load lifts it
+                if z > 0.0 {
+                    continue;
+                }
+                energy += 0.5 * c.stiffness * w * z * z;
+                if let Some(i) = self.dof_map[2 * node + 1] {
+                    g[i] += c.stiffness * w * z;
+                    if let Some(k) = k.as_mut() {
+                        k.push(i, i, c.stiffness * w);
                     }
                 }
             }

@@ -19,6 +19,13 @@ pub enum RimSupport {
     /// Only the outer edge `r = R + S` clamped (`u = 0`); the rim is free to
     /// bend. Cavity: under the whole shell, closed by the base plane.
     OuterEdgeClamped,
+    /// The rim resting on a rigid base: the outer edge clamped as in
+    /// [`Self::OuterEdgeClamped`], and the rim's bottom face kept above the
+    /// base plane `z = 0` (frictionless, unilateral contact by a penalty,
+    /// [`RimSupport::base_stiffness`]): it can lift off under pressure but
+    /// not sag through the base under suction. Cavity: under the whole
+    /// shell, closed by the base.
+    RimOnBase,
 }
 
 impl fmt::Display for RimSupport {
@@ -26,6 +33,10 @@ impl fmt::Display for RimSupport {
         f.write_str(match self {
             Self::ClampedRim => "clamped rim (u = 0 on both rim faces, r >= R)",
             Self::OuterEdgeClamped => "outer edge clamped (u = 0 on r = R + S only)",
+            Self::RimOnBase => {
+                "rim on a rigid base (outer edge clamped, rim bottom face in frictionless \
+                 contact with z = 0)"
+            }
         })
     }
 }
@@ -42,7 +53,7 @@ impl RimSupport {
                     f.push((set, 1));
                 }
             }
-            Self::OuterEdgeClamped => {
+            Self::OuterEdgeClamped | Self::RimOnBase => {
                 f.push((names::RIM_EDGE, 0));
                 f.push((names::RIM_EDGE, 1));
             }
@@ -50,11 +61,30 @@ impl RimSupport {
         f
     }
 
+    /// The node set kept above the base and the curve its tributary areas
+    /// are measured on, for [`crate::Problem::with_base_contact`]; `None`
+    /// without a base.
+    pub fn base_contact(&self) -> Option<(&'static str, &'static str)> {
+        match self {
+            Self::RimOnBase => Some((names::RIM_BOTTOM, names::CAVITY_WITH_RIM)),
+            _ => None,
+        }
+    }
+
+    /// The penalty of the base contact for a wall of shear modulus `mu`
+    /// and thickness `t`: `k = 1e5 mu / t` (Pa/m), so that a contact
+    /// pressure of `mu` presses the rim `1e-5 T` into the base. Its effect
+    /// is measured in `tests/rim_on_base.rs`: ten times stiffer changes the
+    /// cavity pressure by about 1e-5 of itself.
+    pub fn base_stiffness(mu: f64, t: f64) -> f64 {
+        1e5 * mu / t
+    }
+
     /// Name of the cavity curve.
     pub fn cavity_curve(&self) -> &'static str {
         match self {
             Self::ClampedRim => names::CAVITY,
-            Self::OuterEdgeClamped => names::CAVITY_WITH_RIM,
+            Self::OuterEdgeClamped | Self::RimOnBase => names::CAVITY_WITH_RIM,
         }
     }
 }

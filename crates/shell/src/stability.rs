@@ -185,7 +185,39 @@ pub fn tangent_scaling<M: Material>(problem: &Problem<M>) -> (Vec<f64>, f64) {
     (d, 1.0 / (p0 * l * l * l))
 }
 
-/// Symmetrically scaled dense tangent `s D A D` at `state` ([`tangent_scaling`]);
+/// [`tangent_scaling`] adjusted to the tangent `k` where a penalty makes a
+/// row stiff: the `z` dofs of nodes kept on a base
+/// ([`Problem::with_base_contact`]) get `d_i = min(L, 1/sqrt(s K_ii))`, so
+/// that their scaled diagonal is at most 1 and the relative zero tolerance
+/// is not measured against the penalty (any diagonal `D` keeps the
+/// inertia, Sylvester). Without a base it is [`tangent_scaling`].
+pub fn tangent_scaling_for<M: Material>(problem: &Problem<M>, k: &Tangent) -> (Vec<f64>, f64) {
+    let (mut d, s) = tangent_scaling(problem);
+    let Some(contact) = problem.base_contact() else {
+        return (d, s);
+    };
+    let rows: Vec<usize> = contact
+        .nodes
+        .iter()
+        .filter_map(|&n| problem.equation(n, 1))
+        .collect();
+    let mut diag = vec![0.0; rows.len()];
+    for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
+        if i == j {
+            if let Some(pos) = rows.iter().position(|&r| r == i) {
+                diag[pos] += v;
+            }
+        }
+    }
+    for (&i, &kii) in rows.iter().zip(&diag) {
+        if i < d.len() && kii > 0.0 {
+            d[i] = d[i].min(1.0 / (s * kii).sqrt());
+        }
+    }
+    (d, s)
+}
+
+/// Symmetrically scaled dense tangent `s D A D` at `state` ([`tangent_scaling_for`]);
 /// the scaling changes no inertia (Sylvester).
 pub fn scaled_dense_tangent<M: Material>(
     problem: &Problem<M>,
@@ -200,9 +232,9 @@ pub fn scaled_dense_tangent<M: Material>(
 }
 
 fn scale_dense<M: Material>(problem: &Problem<M>, k: &Tangent) -> Result<Mat<f64>, ShellError> {
+    let (d, s) = tangent_scaling_for(problem, k);
     let k = k.to_dense();
     let n = k.nrows();
-    let (d, s) = tangent_scaling(problem);
     if d.len() != n {
         return Err(lin_err(format!("tangent {n}x{n} vs {} unknowns", d.len())));
     }
@@ -377,7 +409,7 @@ impl StabilityAnalyser {
         k: &Tangent,
     ) -> Result<Stability, ShellError> {
         let n = k.size;
-        let (d, s) = tangent_scaling(problem);
+        let (d, s) = tangent_scaling_for(problem, k);
         if d.len() != n || n < 2 {
             return Err(ShellError::InvalidInput(format!(
                 "tangent {n}x{n} vs {} unknowns",

@@ -242,12 +242,19 @@ impl SingleShell {
             )));
         }
         let mesh = single_shell_on(&params.profile, meridian.as_deref(), &params.mesh)?;
-        let problem = Problem::new(
+        let mut problem = Problem::new(
             mesh,
             NeoHookean::new(params.shear_modulus),
             &params.support.fixed(),
             params.support.cavity_curve(),
         )?;
+        if let Some((set, curve)) = params.support.base_contact() {
+            problem = problem.with_base_contact(
+                set,
+                curve,
+                RimSupport::base_stiffness(params.shear_modulus, params.profile.thickness),
+            )?;
+        }
         Ok(Self {
             params,
             meridian,

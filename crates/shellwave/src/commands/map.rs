@@ -247,6 +247,7 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
     let support = match s.support {
         RimSupport::ClampedRim => "clamped_rim",
         RimSupport::OuterEdgeClamped => "outer_edge_clamped",
+        RimSupport::RimOnBase => "rim_on_base",
     };
     match s.kind {
         MapKind::Single => format!(

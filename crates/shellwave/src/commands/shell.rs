@@ -51,6 +51,8 @@ pub enum Support {
     ClampedRim,
     /// only the outer edge r = R + S clamped
     OuterEdge,
+    /// the rim resting on a rigid base (outer edge clamped; the rim may lift off, not sink)
+    OnBase,
 }
 
 /// Arguments of `shellwave shell`.
@@ -695,6 +697,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     let support = match args.support {
         Support::ClampedRim => RimSupport::ClampedRim,
         Support::OuterEdge => RimSupport::OuterEdgeClamped,
+        Support::OnBase => RimSupport::RimOnBase,
     };
     let params = SingleShellParams {
         profile,
