@@ -49,12 +49,20 @@ pub struct ReproduceArgs {
 
 /// Maps shipped in `data/fe/` that seed a full run's records: (figure,
 /// record folder, `map.csv`, where it came from).
-const SEEDS: &[(&str, &str, &str, &str)] = &[(
-    "fig4",
-    "fig4",
-    include_str!("../../../../data/fe/map-double-ratio/map.csv"),
-    "data/fe/map-double-ratio/map.csv",
-)];
+const SEEDS: &[(&str, &str, &str, &str)] = &[
+    (
+        "fig4",
+        "fig4",
+        include_str!("../../../../data/fe/map-double-ratio/map.csv"),
+        "data/fe/map-double-ratio/map.csv",
+    ),
+    (
+        "fig6-double",
+        "fig6-double",
+        include_str!("../../../../data/fe/map-double-mm/map.csv"),
+        "data/fe/map-double-mm/map.csv",
+    ),
+];
 
 /// What happened to one figure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
