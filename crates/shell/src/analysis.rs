@@ -946,6 +946,8 @@ pub fn analyse_single_observed(
     let profile = shell.params.profile;
     let clock = std::time::Instant::now();
     let search = find_inverted_state(shell, params);
+    let w_inverted = search.state.as_ref().map(|s| shell.pole_displacement(s));
+    let saddle_fallback = || saddle_by_pole_control(shell, w_inverted, &params.newton);
     let case = Case {
         problem: &shell.problem,
         natural: shell.problem.reference_state(),
@@ -955,12 +957,78 @@ pub fn analyse_single_observed(
         support: shell.params.support,
         natural_source: "as fabricated",
         inverted_source: "inverted state (from the mirrored shape)",
-        saddle_fallback: None,
+        saddle_fallback: Some(&saddle_fallback),
         observer,
     };
     let timings = vec![("inverted state".to_string(), clock.elapsed().as_secs_f64())];
     observer.phase("inverted state", clock.elapsed().as_secs_f64());
     analyse_case(&case, search, params, timings)
+}
+
+/// The saddle of a single shell whose branches give none (for example
+/// with the rim free to move, where the saddles lie off the
+/// volume-controlled branches): the pole-controlled path at zero cavity
+/// pressure ([`SingleShell::pole_problem`]) from the natural state toward
+/// the inverted one (`w_inverted`, stopped 2 % short of it) follows the
+/// constrained minima `E(w) = min { U : u_pole = w }`, whose slope is the
+/// pole force; where the force changes sign at the highest `E`, the
+/// constrained minimum is a stationary point of `U` (the path's mountain
+/// pass). That state is the guess, polished by Newton at `p = 0`.
+fn saddle_by_pole_control(
+    shell: &SingleShell,
+    w_inverted: Option<f64>,
+    newton_params: &NewtonParams,
+) -> Result<(State, String), ShellError> {
+    let Some(w_inv) = w_inverted else {
+        return Err(ShellError::InvalidInput(
+            "no inverted state to trace the pole toward".into(),
+        ));
+    };
+    let pp = shell.pole_problem()?;
+    let mut dp = crate::continuation::pole::DisplacementControlParams::for_span(w_inv);
+    dp.newton = *newton_params;
+    let path = crate::continuation::pole::trace_displacement_controlled(
+        &pp,
+        &pp.reference_state(),
+        0.0,
+        0.98 * w_inv,
+        &dp,
+    )?;
+    let pts = &path.points;
+    let mut best: Option<(usize, f64)> = None;
+    for i in 2..pts.len() {
+        let (a, b) = (pts[i - 1].force, pts[i].force);
+        if a != 0.0 && b != 0.0 && a.signum() != b.signum() {
+            // the state of the pair nearer to the zero of the force
+            let k = if a.abs() < b.abs() { i - 1 } else { i };
+            let e = pts[k].energy;
+            if best.is_none_or(|(_, be)| e > be) {
+                best = Some((k, e));
+            }
+        }
+    }
+    let Some((k, _)) = best else {
+        return Err(ShellError::NoConvergence {
+            step: pts.len(),
+            target: w_inv,
+            reason: format!(
+                "the pole force does not change sign on the pole-controlled path to {:.3} mm{}",
+                pts.last().map_or(0.0, |p| p.displacement) * 1e3,
+                path.stopped
+                    .as_ref()
+                    .map_or(String::new(), |e| format!(" (it stopped: {e})"))
+            ),
+        });
+    };
+    let mut guess = path.states[k].clone();
+    guess.cavity_pressure = 0.0;
+    Ok((
+        guess,
+        format!(
+            "the zero of the pole force on the pole-controlled path (u_pole = {:.3} mm)",
+            pts[k].displacement * 1e3
+        ),
+    ))
 }
 
 /// What [`analyse_case`] needs to know about a shell.

@@ -249,3 +249,40 @@ fn an_observer_is_told_each_result_as_it_is_found() {
         assert_eq!((h.dv_m3, h.p_pa, h.leg), (p.dv_m3, p.p_pa, p.leg));
     }
 }
+
+/// With only the outer edge clamped the saddle between the stable states
+/// is off the volume-controlled branches; the pole-controlled path finds
+/// it (the zero of the pole force), and it is a saddle of index 1 above
+/// both minima.
+#[test]
+fn a_free_rim_shells_saddle_comes_from_the_pole_controlled_path() {
+    use shell::RimSupport;
+    let shell = SingleShell::new(SingleShellParams {
+        mesh: ShellMeshParams {
+            n_along: 16,
+            n_through: 2,
+            ..ShellMeshParams::default()
+        },
+        support: RimSupport::OuterEdgeClamped,
+        ..SingleShellParams::default()
+    })
+    .unwrap();
+    let params = AnalysisParams {
+        mep: false,
+        classify_path: false,
+        ..AnalysisParams::default()
+    };
+    let a = analyse_single(&shell, &params).unwrap();
+    assert!(a.bistable);
+    let saddle = a
+        .stationary
+        .iter()
+        .find(|s| s.source.contains("pole force"))
+        .expect("a saddle from the pole-controlled path");
+    assert_eq!(saddle.kind, StationaryKind::Saddle, "{saddle:?}");
+    assert_eq!(saddle.index, 1);
+    let ub = a.energy_barrier_j.unwrap();
+    let ur = a.energy_release_j.unwrap();
+    assert!(ub > ur && ur > 0.0, "U_b {ub}, U_r {ur}");
+    assert!((ub - saddle.energy_j).abs() < 1e-12);
+}

@@ -258,11 +258,14 @@ fn draw(name: &str, description: &str, out: &Path, detail: Detail) -> Entry {
 
 /// `path` relative to `base` (as written in the page), `/`-separated.
 fn relative(path: &Path, base: &Path) -> String {
-    let rel = path.strip_prefix(base).unwrap_or(path);
-    rel.components()
-        .map(|c| c.as_os_str().to_string_lossy().into_owned())
-        .collect::<Vec<_>>()
-        .join("/")
+    match path.strip_prefix(base) {
+        Ok(rel) => rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join("/"),
+        Err(_) => path.to_string_lossy().into_owned(),
+    }
 }
 
 /// Entries of an earlier run in `out` at the same detail whose files still exist.
