@@ -1110,6 +1110,97 @@ fn fd_cases(cases: &mut Vec<VerificationCase>, r: &Result<FdResult, ShellError>,
 
 /// Runs every verification case (`quick`: coarser meshes, see
 /// [`sphere_meshes`], [`convergence_meshes`]).
+/// A dome given as points of its meridian ([`crate::profile::MeridianTable`]):
+/// the spline's observed convergence rate on a cosine dome (expected 4),
+/// and the analysis of the fabricated shell from 7 samples of its cubic
+/// (reproduced exactly by the clamped spline) against the built-in cubic.
+fn meridian_cases(cases: &mut Vec<VerificationCase>) {
+    use crate::profile::{InnerCurve, MeridianTable, ShellProfile};
+    struct Cosine;
+    impl InnerCurve for Cosine {
+        fn foot_radius(&self) -> f64 {
+            1.0
+        }
+        fn height(&self, r: f64) -> f64 {
+            0.5 * (1.0 + (std::f64::consts::PI * r).cos())
+        }
+        fn slope(&self, r: f64) -> f64 {
+            -0.5 * std::f64::consts::PI * (std::f64::consts::PI * r).sin()
+        }
+    }
+    let name = "user meridian";
+    let err = |n: usize| -> Result<f64, ShellError> {
+        let t = MeridianTable::sampled(&Cosine, n)
+            .map_err(|e| ShellError::InvalidInput(e.to_string()))?;
+        Ok((0..=997)
+            .map(|i| {
+                let r = i as f64 / 997.0;
+                (t.height(r) - Cosine.height(r)).abs()
+            })
+            .fold(0.0, f64::max))
+    };
+    let q = "spline rate on a cosine dome (10 -> 20 intervals)";
+    match (err(10), err(20)) {
+        (Ok(e1), Ok(e2)) => cases.push(VerificationCase::new(
+            name,
+            q,
+            (e1 / e2).log2(),
+            Bound::AtLeast,
+            3.7,
+            None,
+            format!(
+                "max |h - h_exact| {e1:.2e} -> {e2:.2e} (clamped cubic spline, expected rate 4)"
+            ),
+        )),
+        (Err(e), _) | (_, Err(e)) => {
+            cases.push(VerificationCase::error(name, q, Bound::AtLeast, 3.7, &e))
+        }
+    }
+    let q = "|U_r(sampled cubic) / U_r(cubic) - 1|";
+    let run = || -> Result<(f64, f64), ShellError> {
+        let p = crate::shells::SingleShellParams {
+            mesh: crate::mesh::shell::ShellMeshParams {
+                n_along: 12,
+                n_through: 2,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let quick = crate::analysis::AnalysisParams {
+            mep: false,
+            classify_path: false,
+            ..Default::default()
+        };
+        let table = MeridianTable::sampled(&ShellProfile::fabricated(), 6)
+            .map_err(|e| ShellError::InvalidInput(e.to_string()))?;
+        let a = crate::analysis::analyse_single(&crate::shells::SingleShell::new(p)?, &quick)?;
+        let b = crate::analysis::analyse_single(
+            &crate::shells::SingleShell::with_meridian(p, std::sync::Arc::new(table))?,
+            &quick,
+        )?;
+        Ok((
+            a.energy_release_j.unwrap_or(f64::NAN),
+            b.energy_release_j.unwrap_or(f64::NAN),
+        ))
+    };
+    match run() {
+        Ok((a, b)) => cases.push(VerificationCase::new(
+            name,
+            q,
+            (b / a - 1.0).abs(),
+            Bound::AtMost,
+            1e-9,
+            None,
+            format!(
+                "fabricated shell, 12x2, 7 samples of the cubic: U_r {:.9} mJ vs {:.9} mJ",
+                b * 1e3,
+                a * 1e3
+            ),
+        )),
+        Err(e) => cases.push(VerificationCase::error(name, q, Bound::AtMost, 1e-9, &e)),
+    }
+}
+
 pub fn run_report(quick: bool) -> VerificationReport {
     let t0 = Instant::now();
     let mut cases = Vec::new();
@@ -1246,6 +1337,8 @@ pub fn run_report(quick: bool) -> VerificationReport {
             fd.push(r);
         }
     }
+
+    meridian_cases(&mut cases);
 
     let name = "patch test";
     let (qi, qj) = (

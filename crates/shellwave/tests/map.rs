@@ -204,6 +204,11 @@ fn bad_input_is_refused_with_a_clear_message() {
         (&["--mesh", "4,2"], "too coarse"),
         (&["--mesh", "32x4"], "N_ALONG,N_THROUGH"),
         (&["--threads", "0"], "--threads"),
+        (
+            &["--kind", "double", "--support", "on-base"],
+            "analysed with the rim clamped",
+        ),
+        (&["--support", "hanging"], "invalid value"),
         (&["--mu", "83mm"], "pressure"),
         (&["--r", "0mm"], "--r"),
         // clap's own checks

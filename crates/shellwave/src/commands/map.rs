@@ -85,6 +85,9 @@ pub struct MapArgs {
     /// single shells (grading 0.5), 32,4,0 for double shells]
     #[arg(long, value_name = "N_ALONG,N_THROUGH[,GRADING]")]
     pub mesh: Option<String>,
+    /// Rim support of single shells (double shells: the clamped rim only)
+    #[arg(long, value_enum, default_value = "clamped-rim")]
+    pub support: crate::commands::shell::Support,
     /// Output folder (map.csv, map.json, map_*.png|svg); an existing map.csv is resumed
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -498,7 +501,14 @@ pub fn plan(args: &MapArgs) -> Result<MapPlan> {
         rim_m,
         shear_modulus_pa,
         mesh,
-        support: RimSupport::default(),
+        support: match args.support {
+            crate::commands::shell::Support::ClampedRim => RimSupport::ClampedRim,
+            _ if kind == MapKind::Double => {
+                bail!("double shells are analysed with the rim clamped (spec 1.2); drop --support")
+            }
+            crate::commands::shell::Support::OuterEdge => RimSupport::OuterEdgeClamped,
+            crate::commands::shell::Support::OnBase => RimSupport::RimOnBase,
+        },
     };
     let (axes, h, t) = match (&args.h_over_r, &args.t_over_r) {
         (Some(hr), Some(tr)) => (

@@ -162,6 +162,7 @@ pub(crate) fn map_figure(
             "{},{},{}",
             mesh.n_along, mesh.n_through, mesh.grading
         )),
+        support: crate::commands::shell::Support::ClampedRim,
         out: dir.clone(),
         threads: None,
         retry_failed: false,
