@@ -1115,27 +1115,19 @@ fn fd_cases(cases: &mut Vec<VerificationCase>, r: &Result<FdResult, ShellError>,
 /// and the analysis of the fabricated shell from 7 samples of its cubic
 /// (reproduced exactly by the clamped spline) against the built-in cubic.
 fn meridian_cases(cases: &mut Vec<VerificationCase>) {
-    use crate::profile::{InnerCurve, MeridianTable, ShellProfile};
-    struct Cosine;
-    impl InnerCurve for Cosine {
-        fn foot_radius(&self) -> f64 {
-            1.0
-        }
-        fn height(&self, r: f64) -> f64 {
-            0.5 * (1.0 + (std::f64::consts::PI * r).cos())
-        }
-        fn slope(&self, r: f64) -> f64 {
-            -0.5 * std::f64::consts::PI * (std::f64::consts::PI * r).sin()
-        }
-    }
+    use crate::profile::{CosineDome, InnerCurve, MeridianTable, ShellProfile};
+    let cosine = CosineDome {
+        radius: 1.0,
+        height: 1.0,
+    };
     let name = "user meridian";
     let err = |n: usize| -> Result<f64, ShellError> {
-        let t = MeridianTable::sampled(&Cosine, n)
+        let t = MeridianTable::sampled(&cosine, n)
             .map_err(|e| ShellError::InvalidInput(e.to_string()))?;
         Ok((0..=997)
             .map(|i| {
                 let r = i as f64 / 997.0;
-                (t.height(r) - Cosine.height(r)).abs()
+                (t.height(r) - cosine.height(r)).abs()
             })
             .fold(0.0, f64::max))
     };

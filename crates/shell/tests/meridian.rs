@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use approx::assert_relative_eq;
 use shell::mesh::shell::{names, ShellMeshParams};
-use shell::profile::{InnerCurve, MeridianTable, ShellProfile};
+use shell::profile::{CosineDome, InnerCurve, MeridianTable};
 use shell::{analyse_single, AnalysisParams, SingleShell, SingleShellParams};
 
 fn params(n_along: usize, n_through: usize) -> SingleShellParams {
@@ -19,28 +19,6 @@ fn params(n_along: usize, n_through: usize) -> SingleShellParams {
             ..ShellMeshParams::default()
         },
         ..SingleShellParams::default()
-    }
-}
-
-/// `h = H (1 + cos(pi r / R)) / 2`: zero slope at pole and foot.
-struct Cosine(ShellProfile);
-
-impl InnerCurve for Cosine {
-    fn foot_radius(&self) -> f64 {
-        self.0.radius
-    }
-    fn height(&self, r: f64) -> f64 {
-        if r >= self.0.radius {
-            return 0.0;
-        }
-        0.5 * self.0.height * (1.0 + (std::f64::consts::PI * r / self.0.radius).cos())
-    }
-    fn slope(&self, r: f64) -> f64 {
-        if r >= self.0.radius {
-            return 0.0;
-        }
-        let k = std::f64::consts::PI / self.0.radius;
-        -0.5 * self.0.height * k * (k * r).sin()
     }
 }
 
@@ -67,7 +45,10 @@ fn the_sampled_cubic_gives_the_built_in_mesh() {
 #[test]
 fn a_cosine_dome_is_meshed_on_its_curve_and_encloses_its_volume() {
     let p = params(24, 2);
-    let cosine = Cosine(p.profile);
+    let cosine = CosineDome {
+        radius: p.profile.radius,
+        height: p.profile.height,
+    };
     let errors: Vec<f64> = [12, 24]
         .into_iter()
         .map(|n| {

@@ -1,19 +1,13 @@
 //! The command line: defaults, JSON, outputs and bad input.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::shellwave;
 
-fn shellwave(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shellwave"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::path::PathBuf;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("shellwave-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = common::tmp("cli", name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }

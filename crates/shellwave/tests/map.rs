@@ -2,23 +2,16 @@
 //! resuming, and bad input. Coarse meshes keep the analyses short.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+use common::shellwave;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use shellwave::commands::map::{parse_mesh, parse_range};
 use units::Dimension;
 
-fn shellwave(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shellwave"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("shellwave-map-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::tmp("map", name)
 }
 
 /// H/R = 0.39 and 0.78 at T/R = 0.24: the second is past T = R^2/(6H)

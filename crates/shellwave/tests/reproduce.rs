@@ -5,20 +5,14 @@
 //! Chromium is installed).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::shellwave;
 
-fn shellwave(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shellwave"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("shellwave-reproduce-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::tmp("reproduce", name)
 }
 
 fn summary(dir: &Path) -> serde_json::Value {

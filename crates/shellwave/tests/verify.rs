@@ -2,14 +2,8 @@
 //! and the table, the output files and the exit status agree with it.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::process::{Command, Output};
-
-fn shellwave(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shellwave"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::shellwave;
 
 fn number(v: &serde_json::Value, key: &str) -> f64 {
     v[key]

@@ -103,6 +103,37 @@ impl InnerCurve for ShellProfile {
     }
 }
 
+/// The cosine dome `h = H (1 + cos(pi r / R)) / 2` (zero slope at pole
+/// and foot; smallest concave-side radius of curvature `2 R^2 / (pi^2 H)`
+/// at the foot): a smooth dome that is not the cubic, the reference of the
+/// meridian tests and verification.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CosineDome {
+    /// Foot radius `R`.
+    pub radius: f64,
+    /// Pole height `H`.
+    pub height: f64,
+}
+
+impl InnerCurve for CosineDome {
+    fn foot_radius(&self) -> f64 {
+        self.radius
+    }
+    fn height(&self, r: f64) -> f64 {
+        if r >= self.radius {
+            return 0.0;
+        }
+        0.5 * self.height * (1.0 + (std::f64::consts::PI * r / self.radius).cos())
+    }
+    fn slope(&self, r: f64) -> f64 {
+        if r >= self.radius {
+            return 0.0;
+        }
+        let k = std::f64::consts::PI / self.radius;
+        -0.5 * self.height * k * (k * r).sin()
+    }
+}
+
 /// Why a user's meridian was refused.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum MeridianError {
@@ -379,25 +410,16 @@ mod tests {
 
     #[test]
     fn a_smooth_dome_converges_at_fourth_order() {
-        // a cosine dome h = H (1 + cos(pi r/R))/2, zero slope at both ends
-        struct Cosine;
-        impl InnerCurve for Cosine {
-            fn foot_radius(&self) -> f64 {
-                1.0
-            }
-            fn height(&self, r: f64) -> f64 {
-                0.5 * (1.0 + (std::f64::consts::PI * r).cos())
-            }
-            fn slope(&self, r: f64) -> f64 {
-                -0.5 * std::f64::consts::PI * (std::f64::consts::PI * r).sin()
-            }
-        }
+        let cosine = CosineDome {
+            radius: 1.0,
+            height: 1.0,
+        };
         let err = |n: usize| {
-            let t = MeridianTable::sampled(&Cosine, n).unwrap();
+            let t = MeridianTable::sampled(&cosine, n).unwrap();
             (0..=997)
                 .map(|i| {
                     let r = i as f64 / 997.0;
-                    (t.height(r) - Cosine.height(r)).abs()
+                    (t.height(r) - cosine.height(r)).abs()
                 })
                 .fold(0.0, f64::max)
         };
@@ -406,7 +428,7 @@ mod tests {
         assert!(e2 < 1e-5, "error {e2}");
         assert!((rate - 4.0).abs() < 0.3, "observed rate {rate}");
         // the slope is continuous across knots and matches finite differences
-        let t = MeridianTable::sampled(&Cosine, 10).unwrap();
+        let t = MeridianTable::sampled(&cosine, 10).unwrap();
         for r in [0.05, 0.1, 0.33, 0.7, 0.95] {
             let d = 1e-7;
             let fd = (t.height(r + d) - t.height(r - d)) / (2.0 * d);

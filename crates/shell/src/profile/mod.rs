@@ -8,5 +8,5 @@
 pub mod meridian;
 pub mod single;
 
-pub use meridian::{InnerCurve, MeridianError, MeridianTable};
+pub use meridian::{CosineDome, InnerCurve, MeridianError, MeridianTable};
 pub use single::{ShellProfile, ShellProfileError};
