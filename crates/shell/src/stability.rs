@@ -196,22 +196,23 @@ pub fn tangent_scaling_for<M: Material>(problem: &Problem<M>, k: &Tangent) -> (V
     let Some(contact) = problem.base_contact() else {
         return (d, s);
     };
-    let rows: Vec<usize> = contact
-        .nodes
-        .iter()
-        .filter_map(|&n| problem.equation(n, 1))
-        .collect();
-    let mut diag = vec![0.0; rows.len()];
+    // the diagonal of the contact rows (duplicate triplets summed)
+    let mut diag: Vec<Option<f64>> = vec![None; d.len()];
+    for &n in &contact.nodes {
+        if let Some(i) = problem.equation(n, 1).filter(|&i| i < d.len()) {
+            diag[i] = Some(0.0);
+        }
+    }
     for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
         if i == j {
-            if let Some(pos) = rows.iter().position(|&r| r == i) {
-                diag[pos] += v;
+            if let Some(Some(kii)) = diag.get_mut(i) {
+                *kii += v;
             }
         }
     }
-    for (&i, &kii) in rows.iter().zip(&diag) {
-        if i < d.len() && kii > 0.0 {
-            d[i] = d[i].min(1.0 / (s * kii).sqrt());
+    for (di, kii) in d.iter_mut().zip(&diag) {
+        if let Some(kii) = kii.filter(|&kii| kii > 0.0) {
+            *di = di.min(1.0 / (s * kii).sqrt());
         }
     }
     (d, s)

@@ -34,6 +34,17 @@ pub struct ShellMeshParams {
     pub grading: f64,
 }
 
+impl ShellMeshParams {
+    /// Every parameter in a file-name-safe tag, e.g. `32x4g0.5r0.2` (the
+    /// key of cached results).
+    pub fn tag(&self) -> String {
+        format!(
+            "{}x{}g{}r{}",
+            self.n_along, self.n_through, self.grading, self.rim_share
+        )
+    }
+}
+
 impl Default for ShellMeshParams {
     fn default() -> Self {
         Self {

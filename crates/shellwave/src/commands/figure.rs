@@ -34,17 +34,13 @@ pub fn run(args: FigureArgs) -> Result<()> {
     } else {
         vec![name.as_str()]
     };
-    let detail = if args.quick {
-        figures::Detail::Quick
-    } else {
-        figures::Detail::Full
-    };
+    let detail = figures::Detail::from_quick(args.quick);
     for n in names {
         if name == "all" && figures::UNAVAILABLE.iter().any(|u| u.0 == n) {
             eprintln!("{n}: skipped, cannot be drawn yet");
             continue;
         }
-        let made = figures::make_with(n, &args.out, detail)?;
+        let made = figures::make(n, &args.out, detail)?;
         for f in made.files {
             println!("{}", f.display());
         }

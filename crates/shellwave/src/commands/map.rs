@@ -618,6 +618,11 @@ fn drop_failed(path: &Path) -> Result<usize> {
 
 /// Runs the command.
 pub fn run(args: MapArgs) -> Result<()> {
+    run_records(args).map(|_| ())
+}
+
+/// Runs the command and returns the map's records (in grid order).
+pub fn run_records(args: MapArgs) -> Result<Vec<MapRecord>> {
     let plan = plan(&args)?;
     let started = Instant::now();
     std::fs::create_dir_all(&args.out)
@@ -744,5 +749,5 @@ pub fn run(args: MapArgs) -> Result<()> {
             println!("  wrote {}", f.display());
         }
     }
-    Ok(())
+    Ok(records)
 }

@@ -114,11 +114,7 @@ pub struct Summary {
 
 /// Runs the command.
 pub fn run(args: ReproduceArgs) -> Result<()> {
-    let detail = if args.quick {
-        Detail::Quick
-    } else {
-        Detail::Full
-    };
+    let detail = Detail::from_quick(args.quick);
     for n in &args.only {
         if !FIGURES.iter().any(|f| f.0 == n) {
             bail!(
@@ -144,9 +140,6 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     };
     if detail == Detail::Full && !args.no_seed {
         summary.seeded = seed(&args.out, &selected)?;
-        for s in &summary.seeded {
-            eprintln!("records/{s}/map.csv seeded from data/fe (--no-seed recomputes it)");
-        }
     }
     let total = selected.len();
     for (i, (name, description)) in selected.iter().enumerate() {
@@ -236,7 +229,7 @@ fn draw(name: &str, description: &str, out: &Path, detail: Detail) -> Entry {
         return entry;
     }
     let t0 = Instant::now();
-    let result = crate::catch_panic(|| figures::make_with(name, out, detail));
+    let result = crate::catch_panic(|| figures::make(name, out, detail));
     entry.wall_s = t0.elapsed().as_secs_f64();
     match result {
         Ok(made) => {
@@ -299,7 +292,7 @@ fn sort_entries(v: &mut [Entry]) {
 /// `out/records/` where there are none yet; returns the folders seeded.
 fn seed(out: &Path, selected: &[(&str, &str)]) -> Result<Vec<String>> {
     let mut seeded = Vec::new();
-    for (fig, folder, csv, _from) in SEEDS {
+    for (fig, folder, csv, from) in SEEDS {
         if !selected.iter().any(|s| s.0 == *fig) {
             continue;
         }
@@ -311,6 +304,7 @@ fn seed(out: &Path, selected: &[(&str, &str)]) -> Result<Vec<String>> {
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create {}", dir.display()))?;
         std::fs::write(&file, csv).with_context(|| format!("cannot write {}", file.display()))?;
+        eprintln!("records/{folder}/map.csv seeded from {from} (--no-seed recomputes it)");
         seeded.push(folder.to_string());
     }
     Ok(seeded)

@@ -510,7 +510,8 @@ impl Streamer {
         })
     }
 
-    /// `" (kept: FILES)"` for an error message, or `""`.
+    /// `" (what was found so far is kept in FILES)"` for an error
+    /// message, or `""` when nothing was written.
     fn kept(&self) -> String {
         let w = self.written.lock().map(|w| w.clone()).unwrap_or_default();
         if w.is_empty() {
@@ -647,20 +648,31 @@ fn write_meridian(path: &Path, t: &MeridianTable) -> Result<()> {
     Ok(())
 }
 
-/// The profile (`--r --h --t --s`), shear modulus and mesh (`--mesh`, else
+/// The profile (`--r --h --t --s`; with a user's meridian its `R` and `H`
+/// instead of `--r --h`), shear modulus and mesh (`--mesh`, else
 /// `default_mesh`) of single and double shells.
 fn inputs(
     args: &ShellArgs,
+    meridian: Option<&MeridianTable>,
     default_mesh: ShellMeshParams,
     what: &'static str,
 ) -> Result<(ShellProfile, f64, ShellMeshParams)> {
-    let profile = ShellProfile::new(
-        length(&args.r, "r")?,
-        length(&args.h, "h")?,
-        length(&args.t, "t")?,
-        length(&args.s, "s")?,
-    )
-    .context(what)?;
+    let (t, s) = (length(&args.t, "t")?, length(&args.s, "s")?);
+    let profile = match meridian {
+        None => {
+            ShellProfile::new(length(&args.r, "r")?, length(&args.h, "h")?, t, s).context(what)?
+        }
+        Some(m) => {
+            let p = ShellProfile {
+                radius: m.foot_radius(),
+                height: m.pole_height(),
+                thickness: t,
+                rim: s,
+            };
+            p.validate_lengths().context(what)?;
+            p
+        }
+    };
     let mu = pressure(&args.mu, "mu")?;
     let mesh = match &args.mesh {
         Some(m) => parse_mesh(m)?,
@@ -670,30 +682,16 @@ fn inputs(
 }
 
 fn run_single(args: &ShellArgs) -> Result<()> {
-    let (profile, mu, mesh, table) = match &args.meridian {
-        None => {
-            let (p, mu, mesh) = inputs(args, ShellMeshParams::default(), "invalid shell geometry")?;
-            (p, mu, mesh, None)
-        }
-        Some(file) => {
-            let table = read_meridian(file)?;
-            let profile = ShellProfile {
-                radius: table.foot_radius(),
-                height: table.pole_height(),
-                thickness: length(&args.t, "t")?,
-                rim: length(&args.s, "s")?,
-            };
-            profile
-                .validate_lengths()
-                .context("invalid shell geometry")?;
-            let mu = pressure(&args.mu, "mu")?;
-            let mesh = match &args.mesh {
-                Some(m) => parse_mesh(m)?,
-                None => ShellMeshParams::default(),
-            };
-            (profile, mu, mesh, Some(std::sync::Arc::new(table)))
-        }
+    let table = match &args.meridian {
+        Some(file) => Some(std::sync::Arc::new(read_meridian(file)?)),
+        None => None,
     };
+    let (profile, mu, mesh) = inputs(
+        args,
+        table.as_deref(),
+        ShellMeshParams::default(),
+        "invalid shell geometry",
+    )?;
     let support = match args.support {
         Support::ClampedRim => RimSupport::ClampedRim,
         Support::OuterEdge => RimSupport::OuterEdgeClamped,
@@ -1023,6 +1021,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
     }
     let (profile, mu, mesh) = inputs(
         args,
+        None,
         DoubleShellParams::default().mesh,
         "invalid geometry of the single shells the double shell is made of",
     )?;

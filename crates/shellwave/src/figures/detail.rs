@@ -25,6 +25,15 @@ pub enum Detail {
 }
 
 impl Detail {
+    /// `Quick` if `quick`, else `Full` (the `--quick` flags).
+    pub fn from_quick(quick: bool) -> Self {
+        if quick {
+            Self::Quick
+        } else {
+            Self::Full
+        }
+    }
+
     /// Mesh of the single-shell figures (1; maps 2 and 6).
     pub fn single_mesh(self) -> ShellMeshParams {
         match self {
@@ -50,7 +59,8 @@ impl Detail {
         }
     }
 
-    /// `"32x4"`: a mesh as the captions write it.
+    /// `"32x4"`: a mesh as the captions write it (record names use
+    /// [`ShellMeshParams::tag`]).
     pub fn mesh_text(m: &ShellMeshParams) -> String {
         format!("{}x{}", m.n_along, m.n_through)
     }

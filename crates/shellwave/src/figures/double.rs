@@ -66,15 +66,11 @@ fn shell_params(h: f64, t_half: f64, mesh: ShellMeshParams) -> Result<DoubleShel
 /// The record file of one analysis: keyed on H, T_half (um) and the mesh
 /// (R, S and mu are this module's constants).
 fn cache_file(records: &Path, p: &DoubleShellParams) -> PathBuf {
-    let m = &p.mesh;
     records.join(format!(
-        "double_H{:.0}um_Thalf{:.0}um_mesh{}x{}g{}r{}.json",
+        "double_H{:.0}um_Thalf{:.0}um_mesh{}.json",
         p.profile.height * 1e6,
         p.profile.thickness * 1e6,
-        m.n_along,
-        m.n_through,
-        m.grading,
-        m.rim_share
+        p.mesh.tag()
     ))
 }
 

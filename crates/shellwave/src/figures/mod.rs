@@ -214,13 +214,8 @@ pub fn run_scenarios_on(
     results.into_iter().collect()
 }
 
-/// Draw one figure by name at the study's detail; returns what it wrote.
-pub fn make(name: &str, out: &Path) -> Result<Made> {
-    make_with(name, out, Detail::Full)
-}
-
-/// Draw one figure by name at a given detail; returns what it wrote.
-pub fn make_with(name: &str, out: &Path, detail: Detail) -> Result<Made> {
+/// Draw one figure by name at `detail`; returns what it wrote.
+pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
     let mut made = Made::default();
     match name {
         "fig8" => {
@@ -325,9 +320,7 @@ pub fn make_with(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                 for (spec, lt, label) in set.iter() {
                     let pts: Vec<_> = recs
                         .iter()
-                        .filter(|r| {
-                            r.landscape == *spec && r.lt_m == *lt && r.n == detail.kink_shells()
-                        })
+                        .filter(|r| r.landscape == *spec && r.lt_m == *lt)
                         .cloned()
                         .collect();
                     groups.push((label.to_string(), pts, model_for(spec, *lt)?));
@@ -424,7 +417,7 @@ pub fn make_with(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                     (
                         b,
                         recs.iter()
-                            .filter(|r| r.beta_kg_per_s == b && r.n == detail.kink_shells())
+                            .filter(|r| r.beta_kg_per_s == b)
                             .cloned()
                             .collect(),
                         model,

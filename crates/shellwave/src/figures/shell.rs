@@ -21,14 +21,7 @@ use shell::mesh::shell::ShellMeshParams;
 const R: f64 = 0.0254;
 
 fn analysis_for(t: f64, records: &Path, mesh: ShellMeshParams) -> Result<ShellAnalysis> {
-    let file = records.join(format!(
-        "fig1_T{:.0}um_mesh{}x{}g{}r{}.json",
-        t * 1e6,
-        mesh.n_along,
-        mesh.n_through,
-        mesh.grading,
-        mesh.rim_share
-    ));
+    let file = records.join(format!("fig1_T{:.0}um_mesh{}.json", t * 1e6, mesh.tag()));
     if let Ok(text) = std::fs::read_to_string(&file) {
         if let Ok(a) = serde_json::from_str::<ShellAnalysis>(&text) {
             return Ok(a);
@@ -149,7 +142,7 @@ pub(crate) fn map_figure(
         MapGrid::Ratio(h, t) => (Some((h, t)), None),
         MapGrid::Length(h, t) => (None, Some((h, t))),
     };
-    map::run(MapArgs {
+    let records = map::run_records(MapArgs {
         kind: kind.into(),
         h_over_r: ratio.map(|g| g.0.into()),
         t_over_r: ratio.map(|g| g.1.into()),
@@ -172,7 +165,6 @@ pub(crate) fn map_figure(
         files: copy_maps(&dir, out, name, stems)?,
         ..Made::default()
     };
-    let records: Vec<MapRecord> = crate::sweep::read_records(&dir.join("map.csv"))?;
     let c = map::counts(&records);
     let finite = |f: fn(&MapRecord) -> Option<f64>| -> Vec<f64> {
         records
