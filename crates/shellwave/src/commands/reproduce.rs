@@ -1,7 +1,7 @@
 //! `shellwave reproduce --out DIR [--quick]`: every figure of the study
 //! (spec section 6) with one command.
 //!
-//! * Each figure is drawn by [`crate::figures::make_with`] into `DIR`; the
+//! * Each figure is drawn by [`crate::figures::make`] into `DIR`; the
 //!   FE analyses, maps, sweeps and array runs behind it are records under
 //!   `DIR/records/`, keyed by their inputs (mesh, grid, drive), so a re-run
 //!   draws from them and computes only what is missing, and a killed run
