@@ -368,7 +368,6 @@ impl<M: Material> Problem<M> {
         }
         let nodes = self.mesh.node_set(set).to_vec();
         let mut weights = vec![0.0; nodes.len()];
-        let rule = gauss3();
         let mut area = 0.0;
         for seg in self.mesh.curve(curve) {
             let local: Option<Vec<usize>> = seg
@@ -376,21 +375,10 @@ impl<M: Material> Problem<M> {
                 .map(|n| nodes.iter().position(|m| m == n))
                 .collect();
             let Some(local) = local else { continue };
-            for &(s, ws) in &rule {
-                let (n, dn) = lagrange2(s);
-                let mut x = [0.0; 2];
-                let mut dx = [0.0; 2];
-                for a in 0..3 {
-                    for k in 0..2 {
-                        x[k] += n[a] * self.mesh.nodes[seg[a]][k];
-                        dx[k] += dn[a] * self.mesh.nodes[seg[a]][k];
-                    }
-                }
-                let da = ws * 2.0 * std::f64::consts::PI * x[0] * dx[0].hypot(dx[1]);
-                area += da;
-                for a in 0..3 {
-                    weights[local[a]] += n[a] * da;
-                }
+            let (nodal, a) = self.segment_areas(seg);
+            area += a;
+            for k in 0..3 {
+                weights[local[k]] += nodal[k];
             }
         }
         if !(area.is_finite() && area > 0.0) {
@@ -591,6 +579,30 @@ impl<M: Material> Problem<M> {
         &self.contacts
     }
 
+    /// Tributary areas `int N_a dA` of the three nodes of a reference
+    /// segment (`dA = 2 pi r ds`, 3-point Gauss), and its area.
+    fn segment_areas(&self, seg: &[usize; 3]) -> ([f64; 3], f64) {
+        let mut nodal = [0.0; 3];
+        let mut area = 0.0;
+        for (s, ws) in gauss3() {
+            let (n, dn) = lagrange2(s);
+            let mut x = [0.0; 2];
+            let mut dx = [0.0; 2];
+            for a in 0..3 {
+                for k in 0..2 {
+                    x[k] += n[a] * self.mesh.nodes[seg[a]][k];
+                    dx[k] += dn[a] * self.mesh.nodes[seg[a]][k];
+                }
+            }
+            let da = ws * 2.0 * std::f64::consts::PI * x[0] * dx[0].hypot(dx[1]);
+            area += da;
+            for a in 0..3 {
+                nodal[a] += n[a] * da;
+            }
+        }
+        (nodal, area)
+    }
+
     /// Nodes of mesh curve `curve` and their reference tributary areas
     /// `int N_a 2 pi r ds`.
     fn curve_weights(&self, curve: &str) -> Result<(Vec<usize>, Vec<f64>), ShellError> {
@@ -605,21 +617,10 @@ impl<M: Material> Problem<M> {
         nodes.dedup();
         let mut weights = vec![0.0; nodes.len()];
         for seg in segs {
-            for &(s, ws) in &gauss3() {
-                let (n, dn) = lagrange2(s);
-                let mut x = [0.0; 2];
-                let mut dx = [0.0; 2];
-                for a in 0..3 {
-                    for k in 0..2 {
-                        x[k] += n[a] * self.mesh.nodes[seg[a]][k];
-                        dx[k] += dn[a] * self.mesh.nodes[seg[a]][k];
-                    }
-                }
-                let da = ws * 2.0 * std::f64::consts::PI * x[0] * dx[0].hypot(dx[1]);
-                for a in 0..3 {
-                    if let Ok(i) = nodes.binary_search(&seg[a]) {
-                        weights[i] += n[a] * da;
-                    }
+            let (nodal, _) = self.segment_areas(seg);
+            for (a, w) in nodal.iter().enumerate() {
+                if let Ok(i) = nodes.binary_search(&seg[a]) {
+                    weights[i] += w;
                 }
             }
         }

@@ -74,6 +74,17 @@ const CONTACT_PAIRS: [(&str, &str, f64); 2] = [
     (double_names::CAVITY, tunable_names::LOWER_CAP_INNER, 1.0),
 ];
 
+/// Largest volume of water injected in one step, as a fraction of the
+/// cavity's sealed air (0.27 ml on the default stack). The injection is
+/// quasi-static: near the natural state lie other equilibria (other
+/// contact and crease patterns a fraction of a millijoule apart), and a
+/// step of 5 ml lands on one of them (20 ml from the dry state in 5 ml
+/// steps ends with the pole 0.10 mm higher), or on none, depending on the
+/// last bit of the assembly. Steps of this size converge in 4 Newton
+/// iterations each along the whole 20 ml (`cargo run --release -p shell
+/// --example tunable_inject -- 20 0.25`).
+pub const MAX_INJECTION_STEP: f64 = 1.0 / 32.0;
+
 /// Atmospheric pressure of the sealed air (Pa).
 pub const ATMOSPHERIC_PRESSURE: f64 = 101_325.0;
 
@@ -164,6 +175,64 @@ fn with_contacts(
             .with_surface_contact(cap, body, -side, k, reach)?;
     }
     Ok(problem)
+}
+
+/// Load steps of [`ramp`].
+#[derive(Debug, Clone, Copy)]
+struct Steps {
+    /// First step of the parameter.
+    first: f64,
+    /// Largest step.
+    largest: f64,
+    /// A failed step is halved; below this the ramp fails.
+    smallest: f64,
+    /// Grow the step by 1.5 after every converged step (`false`: only
+    /// after one of at most 6 Newton iterations).
+    grow_after_slow: bool,
+}
+
+/// Steps a parameter `lambda` from 0 to 1, Newton at zero outer pressure
+/// on `at(lambda)` from the last converged state; a failed step is halved
+/// (below `steps.smallest` the ramp fails, naming `what` and how far it
+/// got).
+fn ramp(
+    start: &State,
+    params: &NewtonParams,
+    iterations: &mut usize,
+    steps: Steps,
+    what: &str,
+    at: impl Fn(f64) -> Result<Problem<NeoHookean>, ShellError>,
+) -> Result<State, ShellError> {
+    let mut state = start.clone();
+    let mut lambda = 0.0_f64;
+    let mut dl = steps.first;
+    while lambda < 1.0 {
+        let next = (lambda + dl).min(1.0);
+        match newton(&at(next)?, &state, 0.0, params) {
+            Ok((s, _, info)) => {
+                *iterations += info.iterations;
+                state = s;
+                lambda = next;
+                if steps.grow_after_slow || info.iterations <= 6 {
+                    dl = (1.5 * dl).min(steps.largest);
+                }
+            }
+            Err(e) => {
+                dl *= 0.5;
+                if dl < steps.smallest {
+                    return Err(ShellError::NoConvergence {
+                        step: 0,
+                        target: next,
+                        reason: format!(
+                            "{what} stalled at {:.1} % of the way: {e}",
+                            100.0 * lambda
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    Ok(state)
 }
 
 /// A set-up tunable shell.
@@ -523,39 +592,25 @@ impl TunableShell {
             .clone()
             .with_pressure_control()
             .without_surface_contacts();
-        let mut lambda = 0.0_f64;
-        let mut dl = 0.1_f64;
-        while lambda < 1.0 {
-            let next = (lambda + dl).min(1.0);
-            let mut p = free.clone();
-            for k in 0..2 {
-                p.set_sealed_air(k, start[k] + next * (sealed[k] - start[k]))?;
-            }
-            match newton(&p, &state, 0.0, &params) {
-                Ok((s, _, info)) => {
-                    iterations += info.iterations;
-                    state = s;
-                    lambda = next;
-                    if info.iterations <= 6 {
-                        dl = (1.5 * dl).min(0.25);
-                    }
+        state = ramp(
+            &state,
+            &params,
+            &mut iterations,
+            Steps {
+                first: 0.1,
+                largest: 0.25,
+                smallest: 1e-3,
+                grow_after_slow: false,
+            },
+            "bringing the sealed air from the up state's cavities to the flat state's",
+            |lambda| {
+                let mut p = free.clone();
+                for k in 0..2 {
+                    p.set_sealed_air(k, start[k] + lambda * (sealed[k] - start[k]))?;
                 }
-                Err(e) => {
-                    dl *= 0.5;
-                    if dl < 1e-3 {
-                        return Err(ShellError::NoConvergence {
-                            step: 0,
-                            target: next,
-                            reason: format!(
-                                "bringing the sealed air from the up state's cavities to the \
-                                 flat state's stalled at {:.1} % of the way: {e}",
-                                100.0 * lambda
-                            ),
-                        });
-                    }
-                }
-            }
-        }
+                Ok(p)
+            },
+        )?;
         // then with contact, from the contact-free state, the penalty raised
         // in steps to its value (an overlap left by the contact-free state
         // would otherwise start Newton far from the solution)
@@ -604,7 +659,8 @@ impl TunableShell {
     }
 
     /// `state` (an equilibrium without water) with the pre-fills injected
-    /// in steps, Newton at zero outer pressure at each.
+    /// in steps of at most [`MAX_INJECTION_STEP`] of the sealed air,
+    /// Newton at zero outer pressure at each.
     fn inject(
         &self,
         state: &State,
@@ -613,37 +669,37 @@ impl TunableShell {
     ) -> Result<State, ShellError> {
         let prefill = self.params.prefill;
         let pressure = self.problem.clone().with_pressure_control();
-        let mut state = state.clone();
-        let mut lambda = 0.0_f64;
-        let mut dl = 0.25_f64;
-        while lambda < 1.0 && prefill.iter().any(|&w| w > 0.0) {
-            let next = (lambda + dl).min(1.0);
-            let mut p = pressure.clone();
-            p.set_sealed_water(0, next * prefill[0])?;
-            p.set_sealed_water(1, next * prefill[1])?;
-            match newton(&p, &state, 0.0, params) {
-                Ok((s, _, info)) => {
-                    *iterations += info.iterations;
-                    state = s;
-                    lambda = next;
-                    dl = (1.5 * dl).min(0.5);
-                }
-                Err(e) => {
-                    dl *= 0.5;
-                    if dl < 1e-3 {
-                        return Err(ShellError::NoConvergence {
-                            step: 0,
-                            target: next,
-                            reason: format!(
-                                "injecting the pre-fill stalled at {:.1} % of it: {e}",
-                                100.0 * lambda
-                            ),
-                        });
-                    }
-                }
-            }
+        if prefill.iter().all(|&w| w <= 0.0) {
+            return Ok(state.clone());
         }
-        Ok(state)
+        // the step in lambda that injects MAX_INJECTION_STEP of a
+        // cavity's sealed air into the cavity that gets the most of it
+        let cavities = self.problem.sealed_cavities();
+        let largest = (0..2)
+            .filter(|&k| prefill[k] > 0.0)
+            .filter_map(|k| {
+                let air = cavities.get(k)?.air_volume;
+                Some(MAX_INJECTION_STEP * air / prefill[k])
+            })
+            .fold(1.0_f64, f64::min);
+        ramp(
+            state,
+            params,
+            iterations,
+            Steps {
+                first: largest,
+                largest,
+                smallest: largest / 64.0,
+                grow_after_slow: true,
+            },
+            "injecting the pre-fill",
+            |lambda| {
+                let mut p = pressure.clone();
+                p.set_sealed_water(0, lambda * prefill[0])?;
+                p.set_sealed_water(1, lambda * prefill[1])?;
+                Ok(p)
+            },
+        )
     }
 }
 

@@ -81,6 +81,33 @@ impl Default for RelaxParams {
     }
 }
 
+/// The trials a relaxation rejected, by cause (for its error message).
+#[derive(Debug, Default)]
+struct Rejected {
+    /// Failed evaluations (an inverted element) or a residual not finite.
+    evaluations: usize,
+    /// Trials that raised the merit.
+    merit: usize,
+    /// Trials that moved the monitor too far.
+    monitor: usize,
+    /// The error of the last failed evaluation.
+    last_failure: Option<ShellError>,
+}
+
+impl std::fmt::Display for Rejected {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "trials rejected: {} failed evaluations, {} merit rises, {} monitor steps",
+            self.evaluations, self.merit, self.monitor
+        )?;
+        if let Some(e) = &self.last_failure {
+            write!(f, "; last failure: {e}")?;
+        }
+        Ok(())
+    }
+}
+
 /// One accepted step of a relaxation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RelaxPoint {
@@ -163,6 +190,7 @@ pub fn relax<M: Material>(
     let mut solves = 0;
     let mut steps = 0;
     let mut rejections = 0;
+    let mut rejected = Rejected::default();
     let prescribed_pressure = matches!(problem.control(), Control::Pressure);
     let n = problem.unknowns();
     // constraint rows: the element pressures, and the control row unless
@@ -207,10 +235,18 @@ pub fn relax<M: Material>(
         let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
         let dx = linear.solve(&k, &rhs);
         solves += 1;
-        let try_accept = |t: State| {
-            let e = problem.evaluate(&t, target, false).ok()?;
+        let try_accept = |t: State, rejected: &mut Rejected| {
+            let e = match problem.evaluate(&t, target, false) {
+                Ok(e) => e,
+                Err(err) => {
+                    rejected.evaluations += 1;
+                    rejected.last_failure = Some(err);
+                    return None;
+                }
+            };
             let r = problem.residual_norm(&e.residual);
             if !r.is_finite() {
+                rejected.evaluations += 1;
                 return None;
             }
             let (la, lb) = (multipliers(&state), multipliers(&t));
@@ -220,11 +256,13 @@ pub fn relax<M: Material>(
                 .map(|(a, b)| 2.0 * a.abs().max(b.abs()))
                 .collect();
             if merit(&e, &nu) > merit(&ev, &nu) + 1e-13 * energy_scale {
+                rejected.merit += 1;
                 return None;
             }
             if let Some(limit) = params.max_monitor_step {
                 let m0 = points.last().map_or(0.0, |p| p.monitor);
                 if (monitor(&t) - m0).abs() > limit {
+                    rejected.monitor += 1;
                     return None;
                 }
             }
@@ -238,7 +276,7 @@ pub fn relax<M: Material>(
         if let Ok(dx) = &dx {
             let mut alpha = 1.0;
             for _ in 0..MAX_BACKTRACKS {
-                if let Some(ok) = try_accept(problem.update(&state, dx, alpha)) {
+                if let Some(ok) = try_accept(problem.update(&state, dx, alpha), &mut rejected) {
                     accepted = Some(ok);
                     break;
                 }
@@ -271,8 +309,10 @@ pub fn relax<M: Material>(
                 rejections += 1;
                 dt *= params.shrink;
                 if dt < 1e-12 * dt0 {
+                    let at = points.last().map_or(f64::NAN, |p| p.monitor);
                     return Err(fail(format!(
-                        "pseudo time step collapsed after {steps} steps (residual {norm:e})"
+                        "pseudo time step collapsed after {steps} steps (residual {norm:e}, \
+                         monitor {at:e}; {rejected})"
                     )));
                 }
             }

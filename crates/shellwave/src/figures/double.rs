@@ -86,34 +86,26 @@ fn analysis_for(
 ) -> Result<DoubleShellAnalysis> {
     let params = shell_params(h, t_half, mesh)?;
     let file = cache_file(records, &params);
-    if let Ok(text) = std::fs::read_to_string(&file) {
-        if let Ok(a) = serde_json::from_str::<DoubleShellAnalysis>(&text) {
-            return Ok(a);
-        }
-    }
-    eprintln!(
-        "{who}: FE analysis of the double shell H = {:.1} mm, T_half = {:.2} mm (T_total/R = {:.4})",
-        h * 1e3,
-        t_half * 1e3,
-        2.0 * t_half / R
-    );
-    let run = || -> Result<DoubleShellAnalysis> {
-        let mut shell = DoubleShell::new(params)
-            .context("cannot set up the double shell (flattening and gluing)")?;
-        let a = analyse_double(
-            &mut shell,
-            &AnalysisParams {
-                classify_path: false,
-                ..AnalysisParams::default()
-            },
-        )
-        .context("the double-shell analysis failed")?;
-        Ok(a)
-    };
-    let a = crate::catch_panic(run)?;
-    std::fs::create_dir_all(records)?;
-    crate::output::write_json(&a, &file)?;
-    Ok(a)
+    crate::figures::recorded(&file, || {
+        eprintln!(
+            "{who}: FE analysis of the double shell H = {:.1} mm, T_half = {:.2} mm (T_total/R = {:.4})",
+            h * 1e3,
+            t_half * 1e3,
+            2.0 * t_half / R
+        );
+        crate::catch_panic(|| {
+            let mut shell = DoubleShell::new(params)
+                .context("cannot set up the double shell (flattening and gluing)")?;
+            analyse_double(
+                &mut shell,
+                &AnalysisParams {
+                    classify_path: false,
+                    ..AnalysisParams::default()
+                },
+            )
+            .context("the double-shell analysis failed")
+        })
+    })
 }
 
 /// An error for a caption: one line, whitespace runs collapsed, at most

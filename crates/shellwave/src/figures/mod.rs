@@ -131,6 +131,26 @@ impl KinkSpec {
     }
 }
 
+/// The FE record at `file` when it holds a `T`; otherwise `compute()`,
+/// written there (its folder created) before it is returned. A record
+/// that does not parse (a run killed while writing it) is recomputed.
+pub(crate) fn recorded<T: serde::Serialize + serde::de::DeserializeOwned>(
+    file: &Path,
+    compute: impl FnOnce() -> Result<T>,
+) -> Result<T> {
+    if let Ok(text) = std::fs::read_to_string(file) {
+        if let Ok(a) = serde_json::from_str::<T>(&text) {
+            return Ok(a);
+        }
+    }
+    let a = compute()?;
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    crate::output::write_json(&a, file)?;
+    Ok(a)
+}
+
 /// Run (or resume) a kink sweep stored in `file`.
 pub fn kink_sweep(
     points: &[KinkSpec],

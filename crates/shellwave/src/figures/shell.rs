@@ -22,28 +22,22 @@ const R: f64 = 0.0254;
 
 fn analysis_for(t: f64, records: &Path, mesh: ShellMeshParams) -> Result<ShellAnalysis> {
     let file = records.join(format!("fig1_T{:.0}um_mesh{}.json", t * 1e6, mesh.tag()));
-    if let Ok(text) = std::fs::read_to_string(&file) {
-        if let Ok(a) = serde_json::from_str::<ShellAnalysis>(&text) {
-            return Ok(a);
-        }
-    }
-    let profile = ShellProfile::new(R, 0.59 * R, t, 0.02).context("fig1 geometry")?;
-    let shell = SingleShell::new(SingleShellParams {
-        profile,
-        mesh,
-        ..SingleShellParams::default()
-    })?;
-    eprintln!("fig1: FE analysis of H/R = 0.59, T/R = {:.4}", t / R);
-    let a = analyse_single(
-        &shell,
-        &AnalysisParams {
-            classify_path: false,
-            ..AnalysisParams::default()
-        },
-    )?;
-    std::fs::create_dir_all(records)?;
-    crate::output::write_json(&a, &file)?;
-    Ok(a)
+    crate::figures::recorded(&file, || {
+        let profile = ShellProfile::new(R, 0.59 * R, t, 0.02).context("fig1 geometry")?;
+        let shell = SingleShell::new(SingleShellParams {
+            profile,
+            mesh,
+            ..SingleShellParams::default()
+        })?;
+        eprintln!("fig1: FE analysis of H/R = 0.59, T/R = {:.4}", t / R);
+        Ok(analyse_single(
+            &shell,
+            &AnalysisParams {
+                classify_path: false,
+                ..AnalysisParams::default()
+            },
+        )?)
+    })
 }
 
 /// Item 1: `U(u_pole)` of single shells, H/R = 0.59, T/R = 0.0787 and 0.1653.

@@ -59,32 +59,25 @@ pub fn analysis_for(
     detail: Detail,
 ) -> Result<TunableShellAnalysis> {
     let file = record_file(records, &params);
-    if let Ok(text) = std::fs::read_to_string(&file) {
-        if let Ok(a) = serde_json::from_str::<TunableShellAnalysis>(&text) {
-            return Ok(a);
-        }
-    }
-    eprintln!(
-        "fig7: FE analysis of the tunable shell with {:.0} ml in cavity 2",
-        params.prefill[1] * 1e6
-    );
-    let run = || -> Result<TunableShellAnalysis> {
-        let mut shell = TunableShell::new(params).context("cannot set up the tunable shell")?;
-        analyse_tunable(
-            &mut shell,
-            &AnalysisParams {
-                classify_path: false,
-                mep: detail == Detail::Full,
-                ..AnalysisParams::default()
-            },
-            &NoObserver,
-        )
-        .context("the tunable-shell analysis failed")
-    };
-    let a = crate::catch_panic(run)?;
-    std::fs::create_dir_all(records)?;
-    crate::output::write_json(&a, &file)?;
-    Ok(a)
+    crate::figures::recorded(&file, || {
+        eprintln!(
+            "fig7: FE analysis of the tunable shell with {:.0} ml in cavity 2",
+            params.prefill[1] * 1e6
+        );
+        crate::catch_panic(|| {
+            let mut shell = TunableShell::new(params).context("cannot set up the tunable shell")?;
+            analyse_tunable(
+                &mut shell,
+                &AnalysisParams {
+                    classify_path: false,
+                    mep: detail == Detail::Full,
+                    ..AnalysisParams::default()
+                },
+                &NoObserver,
+            )
+            .context("the tunable-shell analysis failed")
+        })
+    })
 }
 
 fn pa(x: Option<f64>) -> String {
