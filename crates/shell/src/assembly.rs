@@ -24,6 +24,7 @@
 use faer::Mat;
 
 use crate::cavity::segment_volume;
+use crate::contact::plate::{PlateContact, PlateEdge};
 use crate::contact::SurfaceContact;
 use crate::element::q9p1::{self, DISPLACEMENT_DOFS, PRESSURE_DOFS};
 use crate::element::quadrature::gauss3;
@@ -152,6 +153,7 @@ pub struct Problem<M> {
     element_scale: Option<Vec<f64>>,
     sealed: Vec<SealedCavity>,
     contacts: Vec<SurfaceContact>,
+    plates: Vec<PlateContact>,
 }
 
 /// A sealed cavity holding trapped air and injected water (the cavities of
@@ -276,6 +278,7 @@ impl<M: Material> Problem<M> {
             element_scale: None,
             sealed: Vec::new(),
             contacts: Vec::new(),
+            plates: Vec::new(),
         })
     }
 
@@ -627,6 +630,54 @@ impl<M: Material> Problem<M> {
         Ok((nodes, weights))
     }
 
+    /// The same problem with the nodes of `set` kept out of the rigid
+    /// `plates` (frictionless, [`crate::contact::plate`]) by the penalty
+    /// `k/2 sum_a A_a g_a^2`, `A_a` the nodes' tributary areas over the
+    /// segments of `curve` in `set`, `k = stiffness` (Pa/m).
+    pub fn with_plate_contact(
+        mut self,
+        set: &str,
+        curve: &str,
+        plates: Vec<PlateEdge>,
+        stiffness: f64,
+    ) -> Result<Self, ShellError> {
+        if !(stiffness.is_finite() && stiffness > 0.0) {
+            return Err(ShellError::InvalidInput(format!(
+                "plate contact stiffness {stiffness} must be positive"
+            )));
+        }
+        if let Some(p) = plates
+            .iter()
+            .find(|p| !(p.fillet.is_finite() && p.fillet > 0.0 && p.side.abs() == 1.0))
+        {
+            return Err(ShellError::InvalidInput(format!(
+                "plate edge {p:?}: the fillet must be positive and the side +1 or -1"
+            )));
+        }
+        let (nodes, weights, _) = self.surface_weights(set, curve)?;
+        self.plates.push(PlateContact {
+            nodes,
+            weights,
+            plates,
+            stiffness,
+        });
+        Ok(self)
+    }
+
+    /// The plate contacts ([`Self::with_plate_contact`]).
+    pub fn plate_contacts(&self) -> &[PlateContact] {
+        &self.plates
+    }
+
+    /// The deepest penetration of a plate (m; 0 if none or no plates).
+    pub fn plate_penetration(&self, state: &State) -> f64 {
+        let pos = |n: usize| self.current(state, &[n])[0];
+        self.plates
+            .iter()
+            .map(|c| c.deepest(&pos))
+            .fold(0.0, f64::max)
+    }
+
     /// The base contact, if any ([`Self::with_base_contact`]).
     pub fn base_contact(&self) -> Option<&BaseContact> {
         self.base_contact.as_ref()
@@ -894,6 +945,27 @@ impl<M: Material> Problem<M> {
                     g[i] += c.stiffness * w * z;
                     if let Some(k) = k.as_mut() {
                         k.push(i, i, c.stiffness * w);
+                    }
+                }
+            }
+        }
+        for c in &self.plates {
+            for (&node, &w) in c.nodes.iter().zip(&c.weights) {
+                let (e, grad, hess) = c.node_terms(self.current(state, &[node])[0], w);
+                if e == 0.0 {
+                    continue;
+                }
+                energy += e;
+                let eqs = [self.dof_map[2 * node], self.dof_map[2 * node + 1]];
+                for (d1, eq1) in eqs.iter().enumerate() {
+                    let Some(i) = eq1 else { continue };
+                    g[*i] += grad[d1];
+                    if let Some(k) = k.as_mut() {
+                        for (d2, eq2) in eqs.iter().enumerate() {
+                            if let Some(j) = eq2 {
+                                k.push(*i, *j, hess[d1][d2]);
+                            }
+                        }
                     }
                 }
             }
@@ -1257,6 +1329,75 @@ mod tests {
                 let fd = (gp[i] - gm[i]) / (2.0 * h);
                 assert!(
                     (fd - k[(i, j)]).abs() < 1e-4 * k[(i, j)].abs().max(1.0),
+                    "K({i},{j}) = {} vs fd {fd}",
+                    k[(i, j)]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn plate_contact_residual_and_tangent_match_finite_differences() {
+        // the sphere's inner surface pressed into two rounded plate edges:
+        // one node on a face, one at a fillet, one deep inside
+        let plates = vec![
+            PlateEdge {
+                edge_radius: 0.62,
+                face: 0.58,
+                side: 1.0,
+                fillet: 0.1,
+            },
+            PlateEdge {
+                edge_radius: 0.85,
+                face: 0.45,
+                side: -1.0,
+                fillet: 0.1,
+            },
+        ];
+        let p = quarter_sphere()
+            .with_plate_contact("inner", "inner", plates, 50.0)
+            .unwrap();
+        assert!(quarter_sphere()
+            .with_plate_contact("inner", "inner", Vec::new(), -1.0)
+            .is_err());
+        let n = p.unknowns();
+        let dx: Vec<f64> = (0..n).map(|i| 0.004 * ((i as f64) * 0.77).sin()).collect();
+        let s = p.update(&p.reference_state(), &dx, 1.0);
+        let c = &p.plate_contacts()[0];
+        let touching = c
+            .nodes
+            .iter()
+            .filter(|&&nd| {
+                let x = p.current(&s, &[nd])[0];
+                c.plates.iter().any(|pl| pl.penetration(x).is_some())
+            })
+            .count();
+        assert_eq!(touching, 3);
+        assert!((p.plate_penetration(&s) - 0.15).abs() < 0.01);
+        let target = p.cavity_volume(&s);
+        let ev = p.evaluate(&s, target, true).unwrap();
+        let k = ev.tangent.unwrap().to_dense();
+        let h = 1e-6;
+        let lag = |st: &State| {
+            let ev = p.evaluate(st, target, false).unwrap();
+            ev.energy - st.cavity_pressure * (ev.volume - target)
+        };
+        for j in 0..p.free_displacements() {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let (sp, sm) = (p.update(&s, &e, h), p.update(&s, &e, -h));
+            let fd = (lag(&sp) - lag(&sm)) / (2.0 * h);
+            assert!(
+                (fd - ev.residual[j]).abs() < 1e-6 * ev.residual[j].abs().max(1.0),
+                "G({j}): {fd} vs {}",
+                ev.residual[j]
+            );
+            let gp = p.evaluate(&sp, target, false).unwrap().residual;
+            let gm = p.evaluate(&sm, target, false).unwrap().residual;
+            for i in 0..p.free_displacements() {
+                let fd = (gp[i] - gm[i]) / (2.0 * h);
+                assert!(
+                    (fd - k[(i, j)]).abs() < 1e-5 * k[(i, j)].abs().max(1.0),
                     "K({i},{j}) = {} vs fd {fd}",
                     k[(i, j)]
                 );

@@ -5,6 +5,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::plate::PlateEdge;
 use crate::mesh::shell::names;
 
 /// How the rim is held. The axis always carries `u_r = 0`.
@@ -78,6 +79,41 @@ impl RimSupport {
     /// cavity pressure by about 1e-5 of itself.
     pub fn base_stiffness(mu: f64, t: f64) -> f64 {
         1e5 * mu / t
+    }
+
+    /// The rigid plates a clamped rim sits between, as obstacles for the
+    /// dome's surfaces (the clamp corner, spec 3; [`crate::contact::plate`]):
+    /// `(node set, curve, plates)` for the inner and the outer surface, each
+    /// kept out of both plates, for a rim of thickness `t` at a dome of base
+    /// radius `radius`. The plate edges are rounded to
+    /// [`Self::PLATE_FILLET`]` t`. Empty for the other supports (no plates).
+    pub fn plates(&self, radius: f64, t: f64) -> Vec<(&'static str, &'static str, Vec<PlateEdge>)> {
+        if *self != Self::ClampedRim {
+            return Vec::new();
+        }
+        let plate = |face: f64, side: f64| PlateEdge {
+            edge_radius: radius,
+            face,
+            side,
+            fillet: Self::PLATE_FILLET * t,
+        };
+        let both = vec![plate(0.0, -1.0), plate(t, 1.0)];
+        vec![
+            (names::INNER, names::CAVITY, both.clone()),
+            (names::OUTER, names::OUTER_SURFACE, both),
+        ]
+    }
+
+    /// Fillet radius of the clamping plates' edges over the rim thickness:
+    /// 1/40 (0.05 mm at T = 2 mm), smaller than the elements there, so the
+    /// edge acts as sharp; the rounding only keeps the contact normal
+    /// continuous around it.
+    pub const PLATE_FILLET: f64 = 1.0 / 40.0;
+
+    /// Penalty of the plate contact (Pa/m), as for the base:
+    /// [`Self::base_stiffness`].
+    pub fn plate_stiffness(mu: f64, t: f64) -> f64 {
+        Self::base_stiffness(mu, t)
     }
 
     /// Name of the cavity curve.

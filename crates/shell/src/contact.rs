@@ -25,6 +25,8 @@
 //! One pass treats the slave nodes only; a two-pass pair (each curve
 //! slave to the other) keeps both surfaces' nodes out.
 
+pub mod plate;
+
 use crate::element::shape::lagrange2;
 
 /// A slave curve kept on one side of a master curve (module doc).

@@ -188,7 +188,8 @@ pub fn tangent_scaling<M: Material>(problem: &Problem<M>) -> (Vec<f64>, f64) {
 /// [`tangent_scaling`] adjusted to the tangent `k` where a penalty makes a
 /// row stiff: the `z` dofs of nodes kept on a base
 /// ([`Problem::with_base_contact`]) and the dofs of the nodes of surface
-/// contacts ([`Problem::with_surface_contact`]) get `d_i = min(L, 1/sqrt(s K_ii))`, so
+/// contacts ([`Problem::with_surface_contact`]) and plate contacts
+/// ([`Problem::with_plate_contact`]) get `d_i = min(L, 1/sqrt(s K_ii))`, so
 /// that their scaled diagonal is at most 1 and the relative zero tolerance
 /// is not measured against the penalty (any diagonal `D` keeps the
 /// inertia, Sylvester). Without a base it is [`tangent_scaling`].
@@ -201,6 +202,12 @@ pub fn tangent_scaling_for<M: Material>(problem: &Problem<M>, k: &Tangent) -> (V
     }
     for c in problem.surface_contacts() {
         for &n in c.nodes.iter().chain(c.master.iter().flatten()) {
+            nodes.push((n, 0));
+            nodes.push((n, 1));
+        }
+    }
+    for c in problem.plate_contacts() {
+        for &n in &c.nodes {
             nodes.push((n, 0));
             nodes.push((n, 1));
         }

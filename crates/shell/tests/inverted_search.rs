@@ -90,7 +90,9 @@ fn shallow_thick_shell_returns_to_the_natural_state() {
 
 /// Default mesh, H = 15 mm: T = 4.2 mm (T/R = 0.165) is found by the
 /// thickness continuation (its fold lies at T = 4.3 mm on this mesh);
-/// H = 12 mm, T = 5 mm folds at T = 3.63 mm.
+/// H = 12 mm, T = 5 mm: the mirrored shape, kept out of the clamping
+/// plates, relaxes back to the natural state (before the plates it
+/// pushed into the lower one, and the continuation folded at T = 3.63 mm).
 #[test]
 #[ignore = "default mesh, a few seconds in release"]
 fn default_mesh_thick_shells() {
@@ -99,24 +101,34 @@ fn default_mesh_thick_shells() {
     let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
     assert!((r.thickness_continuation.unwrap().1 - 4.2e-3).abs() < 1e-12);
+    assert!(s.problem.plate_penetration(r.state.as_ref().unwrap()) < 1e-9);
     let s = shell(12.0, 5.0, 32, 4);
     let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
-    let t_end = r.thickness_continuation.unwrap().1;
-    assert!((t_end - 3.63e-3).abs() < 0.05e-3, "{t_end:e}");
+    assert_eq!(
+        r.verdict,
+        InvertedSearch::ReturnedToNatural,
+        "{:?}",
+        r.notes
+    );
 }
 
-/// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.75 mm,
-/// where the inner element at the clamp corner collapses.
+/// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.54 mm,
+/// where the inner element at the clamp corner folds (its smallest
+/// Gauss-point Jacobian 0.085): no inverted state at T = 4.2 mm on this
+/// mesh. At T = 3.5 mm the inverted state presses the inner surface
+/// against the lower plate's edge and stays out of it (without the plates
+/// a node ended 0.027 mm inside).
 #[test]
-#[ignore = "64 x 8 mesh, about 10 s in release"]
+#[ignore = "64 x 8 mesh, about 15 s in release"]
 fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
     let s = shell(15.0, 4.2, 64, 8);
     let r = find_inverted_state(&s, &AnalysisParams::default());
     assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
-    assert!(
-        r.notes.iter().any(|n| n.contains("collapses")),
-        "{:?}",
-        r.notes
-    );
+    let t_end = r.thickness_continuation.unwrap().1;
+    assert!((t_end - 3.54e-3).abs() < 0.05e-3, "{t_end:e}");
+    let s = shell(15.0, 3.5, 64, 8);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
+    let pen = s.problem.plate_penetration(r.state.as_ref().unwrap());
+    assert!(pen < 1e-6, "{pen:e}");
 }

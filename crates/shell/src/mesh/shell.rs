@@ -76,6 +76,8 @@ pub mod names {
     /// Curve: inner dome surface from the foot `(R, 0)` to the pole (cavity
     /// under the dome closed by the base plane `z = 0`).
     pub const CAVITY: &str = "inner";
+    /// Curve: outer dome surface from `(R, T)` to the pole.
+    pub const OUTER_SURFACE: &str = "outer";
     /// Curve: rim bottom from the rim edge to the foot, then the inner dome
     /// to the pole (cavity closed by the base plane under the whole shell).
     pub const CAVITY_WITH_RIM: &str = "cavity_with_rim";
@@ -288,7 +290,18 @@ pub fn single_shell_on(
         .map(|e| [id(2 * e + 2, 0), id(2 * e + 1, 0), id(2 * e, 0)])
         .collect();
     with_rim.extend_from_slice(&dome_segments);
+    let outer_segments: Vec<[usize; 3]> = (0..n_dome)
+        .rev()
+        .map(|e| {
+            [
+                id(2 * e + 2, nj - 1),
+                id(2 * e + 1, nj - 1),
+                id(2 * e, nj - 1),
+            ]
+        })
+        .collect();
     let mut curves = BTreeMap::new();
+    curves.insert(names::OUTER_SURFACE.into(), outer_segments);
     curves.insert(names::CAVITY.into(), dome_segments);
     curves.insert(names::CAVITY_WITH_RIM.into(), with_rim);
     Ok(Mesh {

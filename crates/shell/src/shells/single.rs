@@ -255,6 +255,17 @@ impl SingleShell {
                 RimSupport::base_stiffness(params.shear_modulus, params.profile.thickness),
             )?;
         }
+        for (set, curve, plates) in params
+            .support
+            .plates(params.profile.radius, params.profile.thickness)
+        {
+            problem = problem.with_plate_contact(
+                set,
+                curve,
+                plates,
+                RimSupport::plate_stiffness(params.shear_modulus, params.profile.thickness),
+            )?;
+        }
         Ok(Self {
             params,
             meridian,
