@@ -10,7 +10,7 @@ use chain::{simulate, Direction, Excitation};
 use landscape::{Interpolation, Landscape};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
-use theory::{AirSpring, KinkModel};
+use theory::{AirSpring, KinkModel, NonlinearKink};
 
 /// One launched kink in a long undamped (or lightly damped) array, with
 /// the theory's prediction for the measured input energy.
@@ -45,6 +45,28 @@ pub struct KinkPoint {
     pub c_small_c: Option<f64>,
     /// continuum width at c_theory, shells
     pub w_theory: Option<f64>,
+    /// `E_min` of the kink with the exact air spring (no fit), J
+    #[serde(default)]
+    pub E_min_nonlinear_J: Option<f64>,
+    /// its speed at E_in, shells/s ([`theory::NonlinearKink`])
+    #[serde(default)]
+    pub c_nonlinear: Option<f64>,
+    /// its slope width at that speed, shells
+    #[serde(default)]
+    pub w_nonlinear: Option<f64>,
+    /// the lattice kink at rest's energy ([`theory::lattice_rest_kink`]), J
+    #[serde(default)]
+    pub E_min_lattice_J: Option<f64>,
+    /// the exact-gas speed at `E_in` with the lattice's rest energy
+    /// (`E(c)` scaled by `E_min_lattice / E_min_nonlinear`), shells/s
+    #[serde(default)]
+    pub c_lattice: Option<f64>,
+    /// exact-gas continuum N_stop at E_in (damped runs), shells
+    #[serde(default)]
+    pub n_stop_nonlinear: Option<f64>,
+    /// the same with the lattice's rest energy, shells
+    #[serde(default)]
+    pub n_stop_lattice: Option<f64>,
     /// shells switched in the discrete model
     pub switched: usize,
     /// shells reached in order (the discrete N_stop when the wave dies)
@@ -64,7 +86,7 @@ impl SweepRecord for KinkPoint {
 /// Continuum model of a landscape in a tube of length `lt` (paper coupling,
 /// R = 25.4 mm, m from the landscape or 30 g, the kink-consistent k fit).
 pub fn kink_model(land: &Landscape, lt: f64) -> Result<KinkModel> {
-    let air = AirSpring::tube(0.0254, lt, chain::P_ATM, theory::Coupling::Paper)?;
+    let air = tube(lt)?;
     let ks = theory::fit_ks(land)?;
     let kf = theory::fit_k_kink(land, &air, ks.ks)?;
     Ok(KinkModel::new(
@@ -72,6 +94,26 @@ pub fn kink_model(land: &Landscape, lt: f64) -> Result<KinkModel> {
         ks.ks,
         land.mass.unwrap_or(0.03),
         land.half_travel(),
+    )?)
+}
+
+/// The array's tube of length `lt` (R = 25.4 mm, paper coupling).
+pub fn tube(lt: f64) -> Result<AirSpring> {
+    Ok(AirSpring::tube(
+        0.0254,
+        lt,
+        chain::P_ATM,
+        theory::Coupling::Paper,
+    )?)
+}
+
+/// The kink with the exact air spring of a landscape in a tube of length
+/// `lt` ([`kink_model`]'s tube and mass).
+pub fn nonlinear_kink(land: &Landscape, lt: f64) -> Result<NonlinearKink<'_>> {
+    Ok(NonlinearKink::new(
+        land,
+        &tube(lt)?,
+        land.mass.unwrap_or(0.03),
     )?)
 }
 
@@ -129,6 +171,15 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
     widths.sort_by(f64::total_cmp);
     let w_discrete = (!widths.is_empty()).then(|| widths[widths.len() / 2]);
     let c_theory = model.speed(e_in).ok();
+    let nl = nonlinear_kink(&land, lt)?;
+    let c_nonlinear = nl.speed(e_in).ok();
+    let e_nl = nl.e_min().ok();
+    let e_lattice = theory::lattice_rest_kink(&land, &tube(lt)?, None)
+        .ok()
+        .map(|k| k.energy);
+    let c_lattice = e_nl
+        .zip(e_lattice)
+        .and_then(|(en, el)| nl.speed(e_in * en / el).ok());
     Ok(KinkPoint {
         key: format!("{spec}|lt={lt}|f={f}|beta={beta}|n={n}"),
         landscape: spec.to_string(),
@@ -144,6 +195,20 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
         c_theory,
         c_small_c: model.speed_small_c(e_in).ok(),
         w_theory: c_theory.and_then(|c| model.width(c).ok()),
+        E_min_nonlinear_J: e_nl,
+        E_min_lattice_J: e_lattice,
+        c_lattice,
+        c_nonlinear,
+        w_nonlinear: c_nonlinear.and_then(|c| nl.width(c).ok()),
+        n_stop_nonlinear: (beta > 0.0)
+            .then(|| nl.n_stop(e_in, beta, 1.0).ok())
+            .flatten(),
+        n_stop_lattice: (beta > 0.0)
+            .then(|| {
+                e_nl.zip(e_lattice)
+                    .and_then(|(en, el)| nl.n_stop(e_in, beta, el / en).ok())
+            })
+            .flatten(),
         switched: r.switched,
         reached,
         n_stop_theory: if beta > 0.0 {

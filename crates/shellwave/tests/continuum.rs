@@ -8,6 +8,11 @@
 //! 200 %: E_in/E_min = 1.001 still launches a 45 shells/s kink. This test
 //! pins the regime where the theory holds and the deviation where it does
 //! not.
+//!
+//! The kink with the exact air spring (`theory::NonlinearKink`, no fitted
+//! k or k_s) removes most of that deviation, and with the lattice's rest
+//! energy (`theory::lattice_rest_kink`) the speeds agree to 0.3 % down to
+//! E_in = E_min (docs/model.md).
 #![allow(clippy::unwrap_used)]
 
 use shellwave::studies::kink_point;
@@ -26,6 +31,9 @@ fn speed_and_width_match_the_continuum_away_from_e_min() {
         );
         assert!((c / ct - 1.0).abs() < 0.03, "speed {c} vs continuum {ct}");
         assert!((w / wt - 1.0).abs() < 0.05, "width {w} vs continuum {wt}");
+        let (cn, cl) = (p.c_nonlinear.unwrap(), p.c_lattice.unwrap());
+        assert!((c / cn - 1.0).abs() < 0.01, "speed {c} vs exact gas {cn}");
+        assert!((c / cl - 1.0).abs() < 0.01, "speed {c} vs lattice {cl}");
     }
 }
 
@@ -43,4 +51,28 @@ fn near_e_min_the_deviation_is_measured_not_hidden() {
     // the width still agrees: the profile is the continuum tanh
     let (w, wt) = (p.w_discrete.unwrap(), p.w_theory.unwrap());
     assert!((w / wt - 1.0).abs() < 0.05, "width {w} vs {wt}");
+    // the exact-gas kink is within 3 % here, with the lattice's rest
+    // energy within 0.5 %
+    let (cn, cl) = (p.c_nonlinear.unwrap(), p.c_lattice.unwrap());
+    println!("exact gas {cn:.2}, lattice {cl:.2}");
+    assert!((c / cn - 1.0).abs() < 0.03, "speed {c} vs exact gas {cn}");
+    assert!((c / cl - 1.0).abs() < 0.005, "speed {c} vs lattice {cl}");
+}
+
+/// At E_in within 0.1 % of E_min even the exact-gas continuum is 7 % slow:
+/// the lattice kink at rest carries 0.1 % less energy (about
+/// E_min / (30 w0^2)), and near E_min that fixes the speed. With the
+/// lattice's rest energy the deviation is 0.2 %.
+#[test]
+fn at_e_min_the_lattice_rest_energy_decides_the_speed() {
+    let p = kink_point("builtin:paper-standin", 0.028, 8.0, 0.0, 500).unwrap();
+    let ratio = p.E_in_J / p.E_min_J;
+    let c = p.c_discrete.unwrap();
+    let (cn, cl) = (p.c_nonlinear.unwrap(), p.c_lattice.unwrap());
+    println!("f = 8: E_in/E_min = {ratio:.4}, c = {c:.2}, exact gas {cn:.2}, lattice {cl:.2}");
+    assert!(ratio < 1.002);
+    assert!(c / cn - 1.0 > 0.03, "the documented deviation: {c} vs {cn}");
+    assert!((c / cl - 1.0).abs() < 0.005, "speed {c} vs lattice {cl}");
+    let (el, en) = (p.E_min_lattice_J.unwrap(), p.E_min_nonlinear_J.unwrap());
+    assert!(el < en && en < p.E_min_J, "{el} {en} {}", p.E_min_J);
 }

@@ -13,6 +13,15 @@ pub enum TheoryError {
         /// what is wrong with it
         why: &'static str,
     },
+    /// The exact-gas and lattice models need an array force with a
+    /// potential and a tube that every kink compresses.
+    #[error("landscape {label}: the exact-gas kink does not apply: {why}")]
+    NoPotential {
+        /// landscape label
+        label: String,
+        /// what is missing
+        why: String,
+    },
     /// The input energy is below the least energy that launches a kink.
     #[error(
         "no wave: input energy E_in = {e_in:e} J is below E_min = {e_min:e} J, \

@@ -6,6 +6,12 @@
 //!   shell stiffness `k_s` fitted to a landscape (spec section 3.3);
 //! * [`kink`] — [`KinkModel`]: `c0`, `c_s`, the kink width `w(c)`, its
 //!   energy `E(c)`, `E_min`, and the speed `c(E_in)` (exact and small-c);
+//! * [`nonlinear`] — [`NonlinearKink`]: the same kink with the exact
+//!   (isothermal) air spring and the landscape itself, no fitted `k` or
+//!   `k_s`: `E(c)`, `E_min`, `c(E_in)`, by quadrature;
+//! * [`lattice`] — the kink at rest in the discrete array
+//!   ([`lattice_rest_kink`]): the lattice's least kink energy, slightly
+//!   below the continuum's;
 //! * [`dissipation`] — the energy a shell dissipates as the kink passes
 //!   (derived here: `(4/3) beta c H^2 / w`, a third of the published
 //!   `4 beta c H^2 / w`), the energy recursion along a damped array, its
@@ -26,6 +32,8 @@ pub mod dissipation;
 mod error;
 pub mod fit;
 pub mod kink;
+pub mod lattice;
+pub mod nonlinear;
 pub mod numerics;
 mod summary;
 
@@ -36,4 +44,6 @@ pub use fit::{
     KsFit, P_ATM,
 };
 pub use kink::KinkModel;
+pub use lattice::{lattice_rest_kink, LatticeKink};
+pub use nonlinear::NonlinearKink;
 pub use summary::{summary, TheorySummary, SYMMETRY_TOLERANCE};

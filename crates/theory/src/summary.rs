@@ -16,6 +16,14 @@
 //! (the release is reported in `release_J`) and the numbers are an
 //! approximation whose quality the caller must judge.
 //!
+//! # The kink with the exact air spring
+//! Besides the fitted linear model, the summary evaluates
+//! [`NonlinearKink`] (the isothermal gas and the landscape itself):
+//! `E_min_nonlinear_J`, `c_max_nonlinear_shells_per_s` and, at `E_in`,
+//! `c_nonlinear_shells_per_s` and `w_nonlinear_shells`. They are
+//! independent of `no_wave`, which refers to the linear `E_min`: near
+//! `E_min` the two models disagree on whether a kink exists.
+//!
 //! # Values that do not apply
 //! Every optional quantity is `None` when its input is missing. When
 //! `E_in < E_min` no kink is launched: `no_wave = true`, `message` says why,
@@ -27,6 +35,8 @@
 use crate::error::{non_negative, positive};
 use crate::fit::{fit_k, fit_k_kink, fit_ks, AirSpring, Coupling, FitRange};
 use crate::kink::KinkModel;
+use crate::lattice::lattice_rest_kink;
+use crate::nonlinear::NonlinearKink;
 use crate::TheoryError;
 use landscape::Landscape;
 use serde::{Deserialize, Serialize};
@@ -86,6 +96,27 @@ pub struct TheorySummary {
     pub w_shells: Option<f64>,
     /// damping coefficient, kg/s
     pub beta_kg_per_s: Option<f64>,
+    /// least kink energy with the exact (isothermal) air spring and the
+    /// landscape itself, no fit ([`NonlinearKink`]), J; `None` if that
+    /// model fails (`message` says why)
+    pub E_min_nonlinear_J: Option<f64>,
+    /// fastest kink of that model, `min_u sqrt(k_lin(u)/m)`, shells/s
+    pub c_max_nonlinear_shells_per_s: Option<f64>,
+    /// its kink speed at `E_in`, shells/s (`None` below its `E_min`)
+    pub c_nonlinear_shells_per_s: Option<f64>,
+    /// its slope width `H / max q` at that speed, shells
+    pub w_nonlinear_shells: Option<f64>,
+    /// least kink energy of the discrete array (the lattice kink at rest,
+    /// [`lattice_rest_kink`]), J
+    pub E_min_lattice_J: Option<f64>,
+    /// the exact-gas kink's speed with its energy scaled by
+    /// `E_min_lattice / E_min_nonlinear` (the lattice's rest energy, the
+    /// continuum's dependence on speed), shells/s
+    pub c_lattice_shells_per_s: Option<f64>,
+    /// `N_stop` of the exact-gas kink ([`NonlinearKink::n_stop`]), shells
+    pub N_stop_nonlinear: Option<f64>,
+    /// the same with the lattice's rest energy, shells
+    pub N_stop_lattice: Option<f64>,
     /// `E_damped(c(E_in)) = (4/3) beta c H^2 / w`, J per shell
     pub E_damped_J: Option<f64>,
     /// the published `4 beta c H^2 / w` (3x `E_damped_J`), for comparison, J
@@ -161,13 +192,51 @@ pub fn summary(
         c_shells_per_s: None,
         c_small_c_shells_per_s: None,
         w_shells: None,
+        E_min_nonlinear_J: None,
+        c_max_nonlinear_shells_per_s: None,
+        c_nonlinear_shells_per_s: None,
+        w_nonlinear_shells: None,
+        E_min_lattice_J: None,
+        c_lattice_shells_per_s: None,
+        N_stop_nonlinear: None,
+        N_stop_lattice: None,
         beta_kg_per_s: beta,
         E_damped_J: None,
         E_damped_published_J: None,
         N_stop: None,
         N_stop_small_c: None,
     };
+    let mut notes = Vec::new();
+    match nonlinear_part(landscape, air, m, e_in, beta) {
+        Ok(nl) => {
+            s.E_min_nonlinear_J = Some(nl.e_min);
+            s.c_max_nonlinear_shells_per_s = Some(nl.c_max);
+            s.E_min_lattice_J = nl.e_lattice;
+            s.c_lattice_shells_per_s = nl.c_lattice;
+            s.N_stop_nonlinear = nl.n_stop;
+            s.N_stop_lattice = nl.n_stop_lattice;
+            if let Some((c, w)) = nl.at {
+                s.c_nonlinear_shells_per_s = Some(c);
+                s.w_nonlinear_shells = Some(w);
+            } else if let Some(e_in) = e_in {
+                notes.push(format!(
+                    "with the exact air spring no kink carries E_in = {e_in:e} J (E_min = {:e} J)",
+                    nl.e_min
+                ));
+            }
+            notes.extend(nl.notes);
+        }
+        Err(e) => notes.push(format!("the kink with the exact air spring failed: {e}")),
+    }
+    let join = |s: &mut TheorySummary, notes: &[String]| {
+        if !notes.is_empty() {
+            let mut all: Vec<String> = s.message.take().into_iter().collect();
+            all.extend(notes.iter().cloned());
+            s.message = Some(all.join("; "));
+        }
+    };
     let Some(e_in) = e_in else {
+        join(&mut s, &notes);
         return Ok(s);
     };
     if e_in < model.e_min() {
@@ -176,6 +245,7 @@ pub fn summary(
             "no wave: E_in = {e_in:e} J is below E_min = {:e} J, the least energy a kink carries",
             model.e_min()
         ));
+        join(&mut s, &notes);
         return Ok(s);
     }
     let c = model.speed(e_in)?;
@@ -192,5 +262,76 @@ pub fn summary(
                 Some("beta = 0: no dissipation, the wave never stops (N_stop = +infinity)".into());
         }
     }
+    join(&mut s, &notes);
     Ok(s)
+}
+
+/// The exact-gas and lattice numbers of a summary.
+struct NonlinearPart {
+    e_min: f64,
+    c_max: f64,
+    /// `(c, w)` at `E_in`, if a kink carries it
+    at: Option<(f64, f64)>,
+    e_lattice: Option<f64>,
+    c_lattice: Option<f64>,
+    n_stop: Option<f64>,
+    n_stop_lattice: Option<f64>,
+    notes: Vec<String>,
+}
+
+/// [`NonlinearKink`] and [`lattice_rest_kink`] at `e_in`.
+fn nonlinear_part(
+    landscape: &Landscape,
+    air: &AirSpring,
+    m: f64,
+    e_in: Option<f64>,
+    beta: Option<f64>,
+) -> Result<NonlinearPart, TheoryError> {
+    let nl = NonlinearKink::new(landscape, air, m)?;
+    let e_min = nl.e_min()?;
+    let at = match e_in {
+        Some(e) if e >= e_min => {
+            let c = nl.speed(e)?;
+            Some((c, nl.width(c)?))
+        }
+        _ => None,
+    };
+    let mut notes = Vec::new();
+    let e_lattice = match lattice_rest_kink(landscape, air, None) {
+        Ok(k) => Some(k.energy),
+        Err(e) => {
+            notes.push(format!("the lattice kink at rest failed: {e}"));
+            None
+        }
+    };
+    let c_lattice = match (e_in, e_lattice) {
+        (Some(e), Some(el)) if e >= el => nl.speed(e * e_min / el).ok(),
+        _ => None,
+    };
+    let (mut n_stop, mut n_stop_lattice) = (None, None);
+    if let (Some(e), Some(b)) = (e_in, beta) {
+        let mut n_stop_at = |scale: f64| match nl.n_stop(e, b, scale) {
+            Ok(n) => Some(n),
+            Err(err) => {
+                notes.push(format!("N_stop with the exact air spring: {err}"));
+                None
+            }
+        };
+        if e >= e_min {
+            n_stop = n_stop_at(1.0);
+        }
+        if let Some(el) = e_lattice.filter(|&el| e >= el) {
+            n_stop_lattice = n_stop_at(el / e_min);
+        }
+    }
+    Ok(NonlinearPart {
+        e_min,
+        c_max: nl.c_max(),
+        at,
+        e_lattice,
+        c_lattice,
+        n_stop,
+        n_stop_lattice,
+        notes,
+    })
 }

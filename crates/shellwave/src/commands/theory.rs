@@ -120,6 +120,12 @@ pub fn run(args: TheoryArgs) -> Result<()> {
         x.map(|v| format!("{:.4}", v * scale))
             .unwrap_or_else(|| "-".into())
     };
+    println!(
+        "  exact air spring (no fit): E_min = {} mJ, c_max = {} shells/s; lattice kink at rest: {} mJ",
+        f(s.E_min_nonlinear_J, 1e3),
+        f(s.c_max_nonlinear_shells_per_s, 1.0),
+        f(s.E_min_lattice_J, 1e3)
+    );
     if let Some(e) = s.E_in_J {
         println!(
             "  E_in = {:.4} mJ: c = {} shells/s (small-c {}), w = {} shells",
@@ -128,12 +134,23 @@ pub fn run(args: TheoryArgs) -> Result<()> {
             f(s.c_small_c_shells_per_s, 1.0),
             f(s.w_shells, 1.0)
         );
+        println!(
+            "    exact air spring: c = {} shells/s, w = {} shells; with the lattice's rest energy c = {} shells/s",
+            f(s.c_nonlinear_shells_per_s, 1.0),
+            f(s.w_nonlinear_shells, 1.0),
+            f(s.c_lattice_shells_per_s, 1.0)
+        );
         if let Some(b) = s.beta_kg_per_s {
             println!(
                 "  beta = {b} kg/s: E_damped = {} mJ per shell, N_stop = {} (small-c {})",
                 f(s.E_damped_J, 1e3),
                 f(s.N_stop, 1.0),
                 f(s.N_stop_small_c, 1.0)
+            );
+            println!(
+                "    exact air spring: N_stop = {}; with the lattice's rest energy {}",
+                f(s.N_stop_nonlinear, 1.0),
+                f(s.N_stop_lattice, 1.0)
             );
         }
     }

@@ -338,7 +338,23 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                         .filter(|r| r.landscape == *spec && r.lt_m == *lt)
                         .cloned()
                         .collect();
-                    groups.push((label.to_string(), pts, model_for(spec, *lt)?));
+                    let model = model_for(spec, *lt)?;
+                    let land = landscape::Landscape::from_spec(
+                        spec,
+                        None,
+                        landscape::Interpolation::Spline,
+                    )?;
+                    let x_max = pts
+                        .iter()
+                        .map(|r| r.E_in_J / r.E_min_J)
+                        .fold(1.05, f64::max)
+                        * 1.02;
+                    let gas = theory::ExactGasCurve::sample(
+                        &crate::studies::nonlinear_kink(&land, *lt)?,
+                        model.e_min(),
+                        x_max,
+                    );
+                    groups.push((label.to_string(), pts, model, gas));
                 }
                 let pts: Vec<&crate::studies::KinkPoint> =
                     groups.iter().flat_map(|g| g.1.iter()).collect();
@@ -352,6 +368,20 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                         .map(|(d, t)| (d / t - 1.0).abs())
                         .fold(0.0, f64::max)
                 };
+                // the exact-gas kink, over the points whose measured width
+                // is at least `w_min` shells and whose E_in lies in [lo, hi)
+                let dev_model = |lo: f64, hi: f64, w_min: f64, lattice: bool| {
+                    pts.iter()
+                        .filter(|r| (lo..hi).contains(&(r.E_in_J / r.E_min_J)))
+                        .filter(|r| r.w_discrete.is_some_and(|w| w >= w_min))
+                        .filter_map(|r| {
+                            r.c_discrete
+                                .zip(if lattice { r.c_lattice } else { r.c_nonlinear })
+                        })
+                        .map(|(d, t)| (d / t - 1.0).abs())
+                        .fold(0.0, f64::max)
+                };
+                let dev_gas = |lo: f64, hi: f64, w_min: f64| dev_model(lo, hi, w_min, false);
                 let figs = [
                     theory::kink_versus_energy(
                         &groups,
@@ -364,9 +394,18 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                     .caption(format!(
                         "Largest |c_discrete/c_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.0} % for \
                          1 < E_in/E_min < 1.3 (near E_min, where w >= 5 shells, the array launches faster \
-                         kinks than the continuum predicts). {FE_KINKS}",
+                         kinks than the continuum predicts). With the exact air spring (thick lines, no \
+                         fitted k or k_s) and w >= 5 shells: {:.1} % for E_in/E_min >= 1.02, {:.1} % \
+                         below; for all widths {:.1} % above 1.02. With the lattice's rest energy (the \
+                         exact-gas E(c) scaled to the discrete kink at rest, 0.1 % lower): {:.1} % for w >= 5 \
+                         shells at every E_in, {:.1} % for all. {FE_KINKS}",
                         100.0 * dev(1.3, 10.0, false),
-                        100.0 * dev(1.0, 1.3, false)
+                        100.0 * dev(1.0, 1.3, false),
+                        100.0 * dev_gas(1.02, 10.0, 5.0),
+                        100.0 * dev_gas(0.0, 1.02, 5.0),
+                        100.0 * dev_gas(1.02, 10.0, 0.0),
+                        100.0 * dev_model(0.0, 10.0, 5.0, true),
+                        100.0 * dev_model(0.0, 10.0, 0.0, true)
                     )),
                     theory::kink_versus_energy(&groups, true, "Kink width").caption(format!(
                         "Largest |w_discrete/w_continuum - 1|: {:.1} % for E_in/E_min >= 1.3, {:.1} % below.",
@@ -377,6 +416,10 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                 made.number(
                     &format!("{name}_max_speed_deviation_above_1.3_E_min"),
                     dev(1.3, 10.0, false),
+                );
+                made.number(
+                    &format!("{name}_max_exact_gas_speed_deviation_above_1.02_E_min_w_ge_5"),
+                    dev_gas(1.02, 10.0, 5.0),
                 );
                 made.draw_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?;
             }
@@ -450,6 +493,25 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                     .map(f64::abs)
                     .fold(0.0, f64::max)
             };
+            // the exact-gas continuum (lattice: with the lattice's rest
+            // energy), over the points in [lo, hi) whose kink travels at
+            // least 5 shells (about a width: below that the pulse dies
+            // where it is launched)
+            let dev_model = |lo: f64, hi: f64, lattice: bool| {
+                recs.iter()
+                    .filter(|r| (lo..hi).contains(&(r.E_in_J / r.E_min_J)))
+                    .filter_map(|r| {
+                        let t = if lattice {
+                            r.n_stop_lattice
+                        } else {
+                            r.n_stop_nonlinear
+                        };
+                        t.filter(|&t| t >= 5.0)
+                            .map(|t| (r.reached as f64 - r.front_at_e_in) / t - 1.0)
+                    })
+                    .map(f64::abs)
+                    .fold(0.0, f64::max)
+            };
             let fig = theory::n_stop(
                 &groups,
                 &format!(
@@ -460,11 +522,23 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
             .caption(format!(
                 "Discrete N_stop counted from where E_in is measured. Largest |discrete/continuum - 1|: \
                  {:.0} % for 1.15 <= E_in/E_min < 1.6, {:.0} % for 1 < E_in/E_min < 1.15 (the array \
-                 carries kinks below the continuum E_min). {FE_KINKS}",
+                 carries kinks below the continuum E_min). With the exact air spring: {:.0} % for \
+                 1.02 <= E_in/E_min < 1.6, {:.0} % below 1.02; with the lattice's rest energy too: \
+                 {:.0} % for E_in/E_min < 1.6 (kinks that travel at least 5 shells). Above 1.6 the \
+                 kinks are narrower than 4 shells and the array stops them sooner (up to {:.0} %). \
+                 {FE_KINKS}",
                 100.0 * dev(1.15, 1.6),
-                100.0 * dev(1.0, 1.15)
+                100.0 * dev(1.0, 1.15),
+                100.0 * dev_model(1.02, 1.6, false),
+                100.0 * dev_model(0.0, 1.02, false),
+                100.0 * dev_model(0.0, 1.6, true),
+                100.0 * dev_model(1.6, 10.0, true)
             ));
             made.number("max_n_stop_deviation_1.15_to_1.6_E_min", dev(1.15, 1.6));
+            made.number(
+                "max_n_stop_deviation_lattice_below_1.6_E_min",
+                dev_model(0.0, 1.6, true),
+            );
             made.draw(&fig, &out.join("fig13-nstop"))?;
         }
         other => {

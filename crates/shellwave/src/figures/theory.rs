@@ -6,6 +6,44 @@ use crate::studies::{DampedRun, KinkPoint};
 use plot::{Figure, Series};
 use theory::{KFit, KinkModel, KsFit};
 
+/// The kink with the exact air spring ([`theory::NonlinearKink`]) as a
+/// curve: `E(c)/E_min` (the linear model's `E_min`, the figure's x axis),
+/// `c` and the slope width, for `c` from 0 toward `c_max` until
+/// `E/E_min` passes `x_max`. Item 11 draws the speed (the slope width
+/// `H / max q` is not the tanh-fit width of the markers).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ExactGasCurve {
+    /// `E(c) / E_min` of the linear model
+    pub e_ratio: Vec<f64>,
+    /// speed, shells/s
+    pub c: Vec<f64>,
+    /// slope width, shells
+    pub w: Vec<f64>,
+}
+
+impl ExactGasCurve {
+    /// Sample `nl` (80 speeds; points where it fails are left out).
+    pub fn sample(nl: &theory::NonlinearKink<'_>, e_min_linear: f64, x_max: f64) -> Self {
+        let mut out = Self::default();
+        let n = 80;
+        for i in 0..n {
+            // denser toward c_max, where E(c) turns up
+            let t = i as f64 / n as f64;
+            let c = nl.c_max() * (1.0 - (1.0 - t) * (1.0 - t)).min(0.999);
+            let (Ok(e), Ok(w)) = (nl.energy(c), nl.width(c)) else {
+                continue;
+            };
+            out.e_ratio.push(e / e_min_linear);
+            out.c.push(c);
+            out.w.push(w);
+            if e / e_min_linear > x_max {
+                break;
+            }
+        }
+        out
+    }
+}
+
 /// Item 10, left: the nonlinear interaction force and its linear fit.
 pub fn interaction_force(k: &KFit, k_kink: &KFit, title: &str) -> Figure {
     let d: Vec<f64> = k.samples.iter().map(|s| s.delta * 1e3).collect();
@@ -100,7 +138,7 @@ pub fn quartic_fit(ks: &KsFit, title: &str) -> Figure {
 /// Item 11: speed (or width) versus E_in/E_min, discrete markers against
 /// the exact and small-c continuum lines, one colour per group.
 pub fn kink_versus_energy(
-    groups: &[(String, Vec<KinkPoint>, KinkModel)],
+    groups: &[(String, Vec<KinkPoint>, KinkModel, ExactGasCurve)],
     width: bool,
     title: &str,
 ) -> Figure {
@@ -110,12 +148,25 @@ pub fn kink_versus_energy(
         "kink speed c (shells/s)"
     };
     let mut fig = Figure::new(title, "E_in / E_min", y_label);
-    for (i, (label, pts, model)) in groups.iter().enumerate() {
+    for (i, (label, pts, model, gas)) in groups.iter().enumerate() {
         let x: Vec<f64> = pts.iter().map(|p| p.E_in_J / p.E_min_J).collect();
         let y: Vec<f64> = pts
             .iter()
             .map(|p| if width { p.w_discrete } else { p.c_discrete }.unwrap_or(f64::NAN))
             .collect();
+        // the speed only: its slope width is not the tanh-fit width the
+        // markers are
+        if !width {
+            fig.push(
+                Series::line(
+                    format!("{label} exact gas"),
+                    gas.e_ratio.clone(),
+                    gas.c.clone(),
+                )
+                .color(i)
+                .width(3),
+            );
+        }
         fig.push(Series::markers(format!("{label} discrete"), x.clone(), y).color(i));
         let xmax = x.iter().copied().fold(1.05, f64::max) * 1.02;
         let line_x: Vec<f64> = (0..=200)
