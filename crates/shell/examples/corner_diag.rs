@@ -6,7 +6,8 @@
 //! clamping plates (the contact's rounded plates, and the sharp plates
 //! `r > R, z < 0` or `z > T`).
 //!
-//! `cargo run --release -p shell --example corner_diag -- H_mm T_mm N_ALONG N_THROUGH`
+//! `[PLATES=1] cargo run --release -p shell --example corner_diag -- H_mm T_mm N_ALONG N_THROUGH`
+//! (`PLATES=1`: `RimSupport::ClampedRimPlates`).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 use shell::analysis::find_inverted_state;
 use shell::mesh::shell::{names, ShellMeshParams};
@@ -25,6 +26,11 @@ fn main() {
             n_along: a[2] as usize,
             n_through: a[3] as usize,
             ..ShellMeshParams::default()
+        },
+        support: if std::env::var("PLATES").is_ok() {
+            shell::RimSupport::ClampedRimPlates
+        } else {
+            shell::RimSupport::ClampedRim
         },
         ..SingleShellParams::default()
     })

@@ -17,6 +17,13 @@ pub enum RimSupport {
     /// effectively clamped at `r = R`. Cavity: under the dome.
     #[default]
     ClampedRim,
+    /// [`Self::ClampedRim`], and the dome's surfaces kept out of the two
+    /// rigid plates (frictionless contact, [`crate::contact::plate`]): the
+    /// clamp corner treated as contact with the plates (spec 3). Opt-in: on
+    /// the default meshes it changes no verdict measured, and it makes the
+    /// paths of thick monostable shells several times slower (their inner
+    /// surface presses on the lower plate's edge).
+    ClampedRimPlates,
     /// Only the outer edge `r = R + S` clamped (`u = 0`); the rim is free to
     /// bend. Cavity: under the whole shell, closed by the base plane.
     OuterEdgeClamped,
@@ -33,6 +40,10 @@ impl fmt::Display for RimSupport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Self::ClampedRim => "clamped rim (u = 0 on both rim faces, r >= R)",
+            Self::ClampedRimPlates => {
+                "clamped rim between rigid plates (u = 0 on both rim faces, r >= R; the dome \
+                 kept out of the plates)"
+            }
             Self::OuterEdgeClamped => "outer edge clamped (u = 0 on r = R + S only)",
             Self::RimOnBase => {
                 "rim on a rigid base (outer edge clamped, rim bottom face in frictionless \
@@ -48,7 +59,7 @@ impl RimSupport {
     pub fn fixed(&self) -> Vec<(&'static str, usize)> {
         let mut f = vec![(names::AXIS, 0)];
         match self {
-            Self::ClampedRim => {
+            Self::ClampedRim | Self::ClampedRimPlates => {
                 for set in [names::RIM_TOP, names::RIM_BOTTOM] {
                     f.push((set, 0));
                     f.push((set, 1));
@@ -81,14 +92,14 @@ impl RimSupport {
         1e5 * mu / t
     }
 
-    /// The rigid plates a clamped rim sits between, as obstacles for the
+    /// The rigid plates of [`Self::ClampedRimPlates`], as obstacles for the
     /// dome's surfaces (the clamp corner, spec 3; [`crate::contact::plate`]):
     /// `(node set, curve, plates)` for the inner and the outer surface, each
     /// kept out of both plates, for a rim of thickness `t` at a dome of base
     /// radius `radius`. The plate edges are rounded to
-    /// [`Self::PLATE_FILLET`]` t`. Empty for the other supports (no plates).
+    /// [`Self::PLATE_FILLET`]` t`. Empty for the other supports.
     pub fn plates(&self, radius: f64, t: f64) -> Vec<(&'static str, &'static str, Vec<PlateEdge>)> {
-        if *self != Self::ClampedRim {
+        if *self != Self::ClampedRimPlates {
             return Vec::new();
         }
         let plate = |face: f64, side: f64| PlateEdge {
@@ -119,7 +130,7 @@ impl RimSupport {
     /// Name of the cavity curve.
     pub fn cavity_curve(&self) -> &'static str {
         match self {
-            Self::ClampedRim => names::CAVITY,
+            Self::ClampedRim | Self::ClampedRimPlates => names::CAVITY,
             Self::OuterEdgeClamped | Self::RimOnBase => names::CAVITY_WITH_RIM,
         }
     }

@@ -9,7 +9,7 @@
 use shell::analysis::{find_inverted_state, inverted_state_by_thickness, InvertedSearch};
 use shell::mesh::shell::ShellMeshParams;
 use shell::profile::ShellProfile;
-use shell::{AnalysisParams, SingleShell, SingleShellParams};
+use shell::{AnalysisParams, RimSupport, SingleShell, SingleShellParams};
 
 fn shell(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell {
     SingleShell::new(SingleShellParams {
@@ -20,6 +20,15 @@ fn shell(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell 
             ..ShellMeshParams::default()
         },
         ..SingleShellParams::default()
+    })
+    .unwrap()
+}
+
+fn with_plates(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell {
+    let s = shell(h_mm, t_mm, n_along, n_through);
+    s.rebuilt(SingleShellParams {
+        support: RimSupport::ClampedRimPlates,
+        ..s.params
     })
     .unwrap()
 }
@@ -90,9 +99,10 @@ fn shallow_thick_shell_returns_to_the_natural_state() {
 
 /// Default mesh, H = 15 mm: T = 4.2 mm (T/R = 0.165) is found by the
 /// thickness continuation (its fold lies at T = 4.3 mm on this mesh);
-/// H = 12 mm, T = 5 mm: the mirrored shape, kept out of the clamping
-/// plates, relaxes back to the natural state (before the plates it
-/// pushed into the lower one, and the continuation folded at T = 3.63 mm).
+/// H = 12 mm, T = 5 mm folds at T = 3.63 mm. With the clamping plates
+/// (`RimSupport::ClampedRimPlates`) the first is the same state, and the
+/// mirrored shape of the second, kept out of the lower plate, relaxes back
+/// to the natural state (monostable either way).
 #[test]
 #[ignore = "default mesh, a few seconds in release"]
 fn default_mesh_thick_shells() {
@@ -101,8 +111,19 @@ fn default_mesh_thick_shells() {
     let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
     assert!((r.thickness_continuation.unwrap().1 - 4.2e-3).abs() < 1e-12);
-    assert!(s.problem.plate_penetration(r.state.as_ref().unwrap()) < 1e-9);
+    let w = s.pole_displacement(r.state.as_ref().unwrap());
+    let s = with_plates(15.0, 4.2, 32, 4);
+    let r = find_inverted_state(&s, &p);
+    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
+    let st = r.state.as_ref().unwrap();
+    assert!(s.problem.plate_penetration(st) < 1e-9);
+    assert!((s.pole_displacement(st) - w).abs() < 1e-9, "{w:e}");
     let s = shell(12.0, 5.0, 32, 4);
+    let r = find_inverted_state(&s, &p);
+    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
+    let t_end = r.thickness_continuation.unwrap().1;
+    assert!((t_end - 3.63e-3).abs() < 0.05e-3, "{t_end:e}");
+    let s = with_plates(12.0, 5.0, 32, 4);
     let r = find_inverted_state(&s, &p);
     assert_eq!(
         r.verdict,
@@ -112,22 +133,32 @@ fn default_mesh_thick_shells() {
     );
 }
 
-/// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.54 mm,
-/// where the inner element at the clamp corner folds (its smallest
-/// Gauss-point Jacobian 0.085): no inverted state at T = 4.2 mm on this
-/// mesh. At T = 3.5 mm the inverted state presses the inner surface
-/// against the lower plate's edge and stays out of it (without the plates
-/// a node ended 0.027 mm inside).
+/// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.75 mm,
+/// where the inner element at the clamp corner collapses, pushed into the
+/// lower plate. With the plates it ends at T = 3.54 mm, where that element
+/// folds (smallest Gauss-point Jacobian 0.085): no inverted state at T =
+/// 4.2 mm on this mesh either way. At T = 3.5 mm with the plates the
+/// inverted state presses the inner surface against the lower plate's
+/// edge and stays out of it (without them a node ends 0.027 mm inside).
 #[test]
-#[ignore = "64 x 8 mesh, about 15 s in release"]
+#[ignore = "64 x 8 mesh, about 20 s in release"]
 fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
+    let p = AnalysisParams::default();
     let s = shell(15.0, 4.2, 64, 8);
-    let r = find_inverted_state(&s, &AnalysisParams::default());
+    let r = find_inverted_state(&s, &p);
+    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
+    assert!(
+        r.notes.iter().any(|n| n.contains("collapses")),
+        "{:?}",
+        r.notes
+    );
+    let s = with_plates(15.0, 4.2, 64, 8);
+    let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
     let t_end = r.thickness_continuation.unwrap().1;
     assert!((t_end - 3.54e-3).abs() < 0.05e-3, "{t_end:e}");
-    let s = shell(15.0, 3.5, 64, 8);
-    let r = find_inverted_state(&s, &AnalysisParams::default());
+    let s = with_plates(15.0, 3.5, 64, 8);
+    let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
     let pen = s.problem.plate_penetration(r.state.as_ref().unwrap());
     assert!(pen < 1e-6, "{pen:e}");

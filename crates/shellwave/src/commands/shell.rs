@@ -53,6 +53,8 @@ pub enum Kind {
 pub enum Support {
     /// both rim faces held between rigid plates (default, as in the experiments)
     ClampedRim,
+    /// clamped-rim, and the dome kept out of the rigid plates (contact at the clamp corner)
+    ClampedPlates,
     /// only the outer edge r = R + S clamped
     OuterEdge,
     /// the rim resting on a rigid base (outer edge clamped; the rim may lift off, not sink)
@@ -750,6 +752,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     )?;
     let support = match args.support {
         Support::ClampedRim => RimSupport::ClampedRim,
+        Support::ClampedPlates => RimSupport::ClampedRimPlates,
         Support::OuterEdge => RimSupport::OuterEdgeClamped,
         Support::OnBase => RimSupport::RimOnBase,
     };
