@@ -226,7 +226,7 @@ pub fn summary(
             }
             notes.extend(nl.notes);
         }
-        Err(e) => notes.push(format!("the kink with the exact air spring failed: {e}")),
+        Err(e) => notes.push(format!("exact air spring: {e}")),
     }
     let join = |s: &mut TheorySummary, notes: &[String]| {
         if !notes.is_empty() {
