@@ -957,17 +957,7 @@ impl<M: Material> Problem<M> {
                 }
                 energy += e;
                 let eqs = [self.dof_map[2 * node], self.dof_map[2 * node + 1]];
-                for (d1, eq1) in eqs.iter().enumerate() {
-                    let Some(i) = eq1 else { continue };
-                    g[*i] += grad[d1];
-                    if let Some(k) = k.as_mut() {
-                        for (d2, eq2) in eqs.iter().enumerate() {
-                            if let Some(j) = eq2 {
-                                k.push(*i, *j, hess[d1][d2]);
-                            }
-                        }
-                    }
-                }
+                scatter(&mut g, k.as_mut(), &eqs, &grad, &hess);
             }
         }
         for c in &self.contacts {
@@ -988,17 +978,7 @@ impl<M: Material> Problem<M> {
                 energy += e;
                 let eqs: [Option<usize>; 8] =
                     std::array::from_fn(|d| self.dof_map[2 * pt.nodes[d / 2] + d % 2]);
-                for (d1, eq1) in eqs.iter().enumerate() {
-                    let Some(i) = eq1 else { continue };
-                    g[*i] += grad[d1];
-                    if let Some(k) = k.as_mut() {
-                        for (d2, eq2) in eqs.iter().enumerate() {
-                            if let Some(j) = eq2 {
-                                k.push(*i, *j, hess[d1][d2]);
-                            }
-                        }
-                    }
-                }
+                scatter(&mut g, k.as_mut(), &eqs, &grad, &hess);
             }
         }
         for c in &self.sealed {
@@ -1102,6 +1082,28 @@ impl<M: Material> Problem<M> {
             residual: g,
             tangent: k,
         })
+    }
+}
+
+/// Adds a local gradient and Hessian over the equations `eqs` (`None`: a
+/// fixed dof) to the residual `g` and, if given, the tangent `k`.
+fn scatter<const N: usize>(
+    g: &mut [f64],
+    mut k: Option<&mut Tangent>,
+    eqs: &[Option<usize>; N],
+    grad: &[f64; N],
+    hess: &[[f64; N]; N],
+) {
+    for (d1, eq1) in eqs.iter().enumerate() {
+        let Some(i) = eq1 else { continue };
+        g[*i] += grad[d1];
+        if let Some(k) = k.as_mut() {
+            for (d2, eq2) in eqs.iter().enumerate() {
+                if let Some(j) = eq2 {
+                    k.push(*i, *j, hess[d1][d2]);
+                }
+            }
+        }
     }
 }
 
@@ -1266,6 +1268,43 @@ mod tests {
         .unwrap()
     }
 
+    /// Checks, in the displacement rows at `s` under volume control at its
+    /// own volume, `G` against central differences of the Lagrangian and
+    /// `K` against central differences of `G` (relative tolerance
+    /// `k_tol`).
+    fn check_displacement_derivatives(p: &Problem<NeoHookean>, s: &State, k_tol: f64) {
+        let n = p.unknowns();
+        let target = p.cavity_volume(s);
+        let ev = p.evaluate(s, target, true).unwrap();
+        let k = ev.tangent.unwrap().to_dense();
+        let h = 1e-6;
+        let lag = |st: &State| {
+            let ev = p.evaluate(st, target, false).unwrap();
+            ev.energy - st.cavity_pressure * (ev.volume - target)
+        };
+        for j in 0..p.free_displacements() {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let (sp, sm) = (p.update(s, &e, h), p.update(s, &e, -h));
+            let fd = (lag(&sp) - lag(&sm)) / (2.0 * h);
+            assert!(
+                (fd - ev.residual[j]).abs() < 1e-6 * ev.residual[j].abs().max(1.0),
+                "G({j}): {fd} vs {}",
+                ev.residual[j]
+            );
+            let gp = p.evaluate(&sp, target, false).unwrap().residual;
+            let gm = p.evaluate(&sm, target, false).unwrap().residual;
+            for i in 0..p.free_displacements() {
+                let fd = (gp[i] - gm[i]) / (2.0 * h);
+                assert!(
+                    (fd - k[(i, j)]).abs() < k_tol * k[(i, j)].abs().max(1.0),
+                    "K({i},{j}) = {} vs fd {fd}",
+                    k[(i, j)]
+                );
+            }
+        }
+    }
+
     #[test]
     fn surface_contact_residual_and_tangent_match_finite_differences() {
         // the first sphere's outer surface kept inside the second's inner
@@ -1305,35 +1344,7 @@ mod tests {
         let n = p.unknowns();
         let dx: Vec<f64> = (0..n).map(|i| 0.002 * ((i as f64) * 0.77).sin()).collect();
         let s = p.update(&s, &dx, 1.0);
-        let target = p.cavity_volume(&s);
-        let ev = p.evaluate(&s, target, true).unwrap();
-        let k = ev.tangent.unwrap().to_dense();
-        let h = 1e-6;
-        let lag = |st: &State| {
-            let ev = p.evaluate(st, target, false).unwrap();
-            ev.energy - st.cavity_pressure * (ev.volume - target)
-        };
-        for j in 0..p.free_displacements() {
-            let mut e = vec![0.0; n];
-            e[j] = 1.0;
-            let (sp, sm) = (p.update(&s, &e, h), p.update(&s, &e, -h));
-            let fd = (lag(&sp) - lag(&sm)) / (2.0 * h);
-            assert!(
-                (fd - ev.residual[j]).abs() < 1e-6 * ev.residual[j].abs().max(1.0),
-                "G({j}): {fd} vs {}",
-                ev.residual[j]
-            );
-            let gp = p.evaluate(&sp, target, false).unwrap().residual;
-            let gm = p.evaluate(&sm, target, false).unwrap().residual;
-            for i in 0..p.free_displacements() {
-                let fd = (gp[i] - gm[i]) / (2.0 * h);
-                assert!(
-                    (fd - k[(i, j)]).abs() < 1e-4 * k[(i, j)].abs().max(1.0),
-                    "K({i},{j}) = {} vs fd {fd}",
-                    k[(i, j)]
-                );
-            }
-        }
+        check_displacement_derivatives(&p, &s, 1e-4);
     }
 
     #[test]
@@ -1374,35 +1385,7 @@ mod tests {
             .count();
         assert_eq!(touching, 3);
         assert!((p.plate_penetration(&s) - 0.15).abs() < 0.01);
-        let target = p.cavity_volume(&s);
-        let ev = p.evaluate(&s, target, true).unwrap();
-        let k = ev.tangent.unwrap().to_dense();
-        let h = 1e-6;
-        let lag = |st: &State| {
-            let ev = p.evaluate(st, target, false).unwrap();
-            ev.energy - st.cavity_pressure * (ev.volume - target)
-        };
-        for j in 0..p.free_displacements() {
-            let mut e = vec![0.0; n];
-            e[j] = 1.0;
-            let (sp, sm) = (p.update(&s, &e, h), p.update(&s, &e, -h));
-            let fd = (lag(&sp) - lag(&sm)) / (2.0 * h);
-            assert!(
-                (fd - ev.residual[j]).abs() < 1e-6 * ev.residual[j].abs().max(1.0),
-                "G({j}): {fd} vs {}",
-                ev.residual[j]
-            );
-            let gp = p.evaluate(&sp, target, false).unwrap().residual;
-            let gm = p.evaluate(&sm, target, false).unwrap().residual;
-            for i in 0..p.free_displacements() {
-                let fd = (gp[i] - gm[i]) / (2.0 * h);
-                assert!(
-                    (fd - k[(i, j)]).abs() < 1e-5 * k[(i, j)].abs().max(1.0),
-                    "K({i},{j}) = {} vs fd {fd}",
-                    k[(i, j)]
-                );
-            }
-        }
+        check_displacement_derivatives(&p, &s, 1e-5);
     }
 
     #[test]
