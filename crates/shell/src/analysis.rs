@@ -945,7 +945,18 @@ pub fn analyse_single_observed(
 ) -> Result<ShellAnalysis, ShellError> {
     let profile = shell.params.profile;
     let clock = std::time::Instant::now();
-    let search = find_inverted_state(shell, params);
+    let mut search = find_inverted_state(shell, params);
+    if let Some(st) = &search.state {
+        let overlap = shell.plate_overlap(st);
+        if overlap > 0.0 {
+            search.notes.push(format!(
+                "the inverted state lies {:.4} mm inside a clamping plate at the clamp corner \
+                 (nothing keeps the dome out of the plates with this support; \
+                 --support clamped-plates does)",
+                overlap * 1e3
+            ));
+        }
+    }
     let w_inverted = search.state.as_ref().map(|s| shell.pole_displacement(s));
     let saddle_fallback = || saddle_by_pole_control(shell, w_inverted, &params.newton);
     let case = Case {

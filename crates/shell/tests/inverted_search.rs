@@ -152,6 +152,13 @@ fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
         "{:?}",
         r.notes
     );
+    // 48 x 6 without the plates: an inverted state, partly inside the
+    // lower plate (reported in the analysis' notes)
+    let s48 = shell(15.0, 4.2, 48, 6);
+    let r = find_inverted_state(&s48, &p);
+    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
+    let overlap = s48.plate_overlap(r.state.as_ref().unwrap());
+    assert!((overlap - 1.48e-5).abs() < 0.1e-5, "{overlap:e}");
     let s = with_plates(15.0, 4.2, 64, 8);
     let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);

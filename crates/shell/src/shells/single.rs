@@ -305,6 +305,33 @@ impl SingleShell {
         }
     }
 
+    /// How deep `state` lies inside the clamping plates of a clamped rim
+    /// (m; 0 if nowhere, or for the other supports): the largest distance
+    /// of an inner or outer surface node at `r > R` below `z = 0` or above
+    /// `z = T` to the plate's faces. With [`RimSupport::ClampedRim`] nothing
+    /// keeps the dome out of them; [`RimSupport::ClampedRimPlates`] does.
+    pub fn plate_overlap(&self, state: &State) -> f64 {
+        if self.params.support != RimSupport::ClampedRim {
+            return 0.0;
+        }
+        let (big_r, t) = (self.params.profile.radius, self.params.profile.thickness);
+        let mesh = &self.problem.mesh;
+        let mut deepest: f64 = 0.0;
+        for set in [names::INNER, names::OUTER] {
+            for &n in mesh.node_set(set) {
+                let (r, z) = (
+                    mesh.nodes[n][0] + state.displacement[n][0],
+                    mesh.nodes[n][1] + state.displacement[n][1],
+                );
+                let into = if z < 0.0 { -z } else { z - t };
+                if r > big_r && into > 0.0 {
+                    deepest = deepest.max((r - big_r).min(into));
+                }
+            }
+        }
+        deepest
+    }
+
     /// Volume-controlled path through `volume_changes` (m^3) from the
     /// undeformed state; the undeformed state is the first point.
     pub fn trace_volume(
