@@ -171,15 +171,14 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
     widths.sort_by(f64::total_cmp);
     let w_discrete = (!widths.is_empty()).then(|| widths[widths.len() / 2]);
     let c_theory = model.speed(e_in).ok();
-    let nl = nonlinear_kink(&land, lt)?;
-    let c_nonlinear = nl.speed(e_in).ok();
-    let e_nl = nl.e_min().ok();
-    let e_lattice = theory::lattice_rest_kink(&land, &tube(lt)?, None)
-        .ok()
-        .map(|k| k.energy);
-    let c_lattice = e_nl
-        .zip(e_lattice)
-        .and_then(|(en, el)| nl.speed(e_in * en / el).ok());
+    let exact = theory::nonlinear::predict(
+        &land,
+        &tube(lt)?,
+        land.mass.unwrap_or(0.03),
+        Some(e_in),
+        (beta > 0.0).then_some(beta),
+    )
+    .ok();
     Ok(KinkPoint {
         key: format!("{spec}|lt={lt}|f={f}|beta={beta}|n={n}"),
         landscape: spec.to_string(),
@@ -195,20 +194,13 @@ pub fn kink_point(spec: &str, lt: f64, f: f64, beta: f64, n: usize) -> Result<Ki
         c_theory,
         c_small_c: model.speed_small_c(e_in).ok(),
         w_theory: c_theory.and_then(|c| model.width(c).ok()),
-        E_min_nonlinear_J: e_nl,
-        E_min_lattice_J: e_lattice,
-        c_lattice,
-        c_nonlinear,
-        w_nonlinear: c_nonlinear.and_then(|c| nl.width(c).ok()),
-        n_stop_nonlinear: (beta > 0.0)
-            .then(|| nl.n_stop(e_in, beta, 1.0).ok())
-            .flatten(),
-        n_stop_lattice: (beta > 0.0)
-            .then(|| {
-                e_nl.zip(e_lattice)
-                    .and_then(|(en, el)| nl.n_stop(e_in, beta, el / en).ok())
-            })
-            .flatten(),
+        E_min_nonlinear_J: exact.as_ref().map(|x| x.e_min),
+        E_min_lattice_J: exact.as_ref().and_then(|x| x.e_lattice),
+        c_lattice: exact.as_ref().and_then(|x| x.c_lattice),
+        c_nonlinear: exact.as_ref().and_then(|x| x.at.map(|a| a.0)),
+        w_nonlinear: exact.as_ref().and_then(|x| x.at.map(|a| a.1)),
+        n_stop_nonlinear: exact.as_ref().and_then(|x| x.n_stop),
+        n_stop_lattice: exact.as_ref().and_then(|x| x.n_stop_lattice),
         switched: r.switched,
         reached,
         n_stop_theory: if beta > 0.0 {

@@ -130,6 +130,8 @@ pub struct NonlinearKink<'a> {
     u_a: f64,
     u_b: f64,
     c_max: f64,
+    /// `E(0)`, computed once
+    e_min: f64,
 }
 
 impl<'a> NonlinearKink<'a> {
@@ -154,14 +156,17 @@ impl<'a> NonlinearKink<'a> {
             let u = u_a + (u_b - u_a) * i as f64 / n as f64;
             k_min = k_min.min(air.linear_stiffness(landscape, u));
         }
-        Ok(Self {
+        let mut kink = Self {
             landscape,
             air: *air,
             m,
             u_a,
             u_b,
             c_max: (k_min / m).sqrt(),
-        })
+            e_min: f64::NAN,
+        };
+        kink.e_min = kink.energy(0.0)?;
+        Ok(kink)
     }
 
     /// The fastest kink, `c_max = min_u sqrt(k_lin(u)/m)` (shells/s).
@@ -233,9 +238,9 @@ impl<'a> NonlinearKink<'a> {
         Ok(integrate(integrand, self.u_a, self.u_b, REL_TOL, 0.0, 4000)?.value)
     }
 
-    /// Least kink energy `E(0)` (J).
+    /// Least kink energy `E(0)` (J; computed by [`Self::new`]).
     pub fn e_min(&self) -> Result<f64, TheoryError> {
-        self.energy(0.0)
+        Ok(self.e_min)
     }
 
     /// Slope width `H / max_u q(u)` (shells) of the kink of speed `c`.
@@ -325,7 +330,7 @@ impl<'a> NonlinearKink<'a> {
     /// kink this model resolves (`c = c_max (1 - 1e-9)`).
     pub fn speed(&self, e_in: f64) -> Result<f64, TheoryError> {
         let e_in = positive("e_in", e_in)?;
-        let e_min = self.e_min()?;
+        let e_min = self.e_min;
         if e_in < e_min {
             return Err(TheoryError::BelowEmin { e_in, e_min });
         }
@@ -342,6 +347,92 @@ impl<'a> NonlinearKink<'a> {
         };
         brent(f, 0.0, hi, 1e-9 * self.c_max)
     }
+}
+
+/// What [`NonlinearKink`] and [`lattice_rest_kink`] predict for a kink
+/// launched with `E_in` ([`predict`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    /// `E(0)` (J)
+    pub e_min: f64,
+    /// the fastest kink (shells/s)
+    pub c_max: f64,
+    /// `(c, w)` at `E_in`, if a kink carries it
+    pub at: Option<(f64, f64)>,
+    /// the lattice kink at rest's energy (J)
+    pub e_lattice: Option<f64>,
+    /// the speed at `E_in` with the lattice's rest energy (`E(c)` scaled
+    /// by `e_lattice / e_min`), shells/s
+    pub c_lattice: Option<f64>,
+    /// `N_stop` at `E_in` and `beta`
+    pub n_stop: Option<f64>,
+    /// the same with the lattice's rest energy
+    pub n_stop_lattice: Option<f64>,
+    /// why a value is missing
+    pub notes: Vec<String>,
+}
+
+/// The exact-gas kink and the lattice kink at rest of `landscape` in
+/// `air` for shells of mass `m`, evaluated at `e_in` (and `beta`) when
+/// given. Fails only when [`NonlinearKink::new`] does; the quantities
+/// that fail later are `None` with a note.
+pub fn predict(
+    landscape: &Landscape,
+    air: &AirSpring,
+    m: f64,
+    e_in: Option<f64>,
+    beta: Option<f64>,
+) -> Result<Prediction, TheoryError> {
+    let nl = NonlinearKink::new(landscape, air, m)?;
+    let e_min = nl.e_min;
+    let mut notes = Vec::new();
+    let at = match e_in {
+        Some(e) if e >= e_min => match nl.speed(e).and_then(|c| Ok((c, nl.width(c)?))) {
+            Ok(at) => Some(at),
+            Err(err) => {
+                notes.push(format!("speed with the exact air spring: {err}"));
+                None
+            }
+        },
+        _ => None,
+    };
+    let e_lattice = match crate::lattice::lattice_rest_kink(landscape, air, None) {
+        Ok(k) => Some(k.energy),
+        Err(e) => {
+            notes.push(format!("the lattice kink at rest failed: {e}"));
+            None
+        }
+    };
+    let c_lattice = match (e_in, e_lattice) {
+        (Some(e), Some(el)) if e >= el => nl.speed(e * e_min / el).ok(),
+        _ => None,
+    };
+    let (mut n_stop, mut n_stop_lattice) = (None, None);
+    if let (Some(e), Some(b)) = (e_in, beta) {
+        let mut n_stop_at = |scale: f64| match nl.n_stop(e, b, scale) {
+            Ok(n) => Some(n),
+            Err(err) => {
+                notes.push(format!("N_stop with the exact air spring: {err}"));
+                None
+            }
+        };
+        if e >= e_min {
+            n_stop = n_stop_at(1.0);
+        }
+        if let Some(el) = e_lattice.filter(|&el| e >= el) {
+            n_stop_lattice = n_stop_at(el / e_min);
+        }
+    }
+    Ok(Prediction {
+        e_min,
+        c_max: nl.c_max(),
+        at,
+        e_lattice,
+        c_lattice,
+        n_stop,
+        n_stop_lattice,
+        notes,
+    })
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@
 //!
 //! # The kink with the exact air spring
 //! Besides the fitted linear model, the summary evaluates
-//! [`NonlinearKink`] (the isothermal gas and the landscape itself):
+//! [`crate::NonlinearKink`] (the isothermal gas and the landscape itself):
 //! `E_min_nonlinear_J`, `c_max_nonlinear_shells_per_s` and, at `E_in`,
 //! `c_nonlinear_shells_per_s` and `w_nonlinear_shells`. They are
 //! independent of `no_wave`, which refers to the linear `E_min`: near
@@ -35,8 +35,7 @@
 use crate::error::{non_negative, positive};
 use crate::fit::{fit_k, fit_k_kink, fit_ks, AirSpring, Coupling, FitRange};
 use crate::kink::KinkModel;
-use crate::lattice::lattice_rest_kink;
-use crate::nonlinear::NonlinearKink;
+use crate::nonlinear::predict;
 use crate::TheoryError;
 use landscape::Landscape;
 use serde::{Deserialize, Serialize};
@@ -97,7 +96,7 @@ pub struct TheorySummary {
     /// damping coefficient, kg/s
     pub beta_kg_per_s: Option<f64>,
     /// least kink energy with the exact (isothermal) air spring and the
-    /// landscape itself, no fit ([`NonlinearKink`]), J; `None` if that
+    /// landscape itself, no fit ([`crate::NonlinearKink`]), J; `None` if that
     /// model fails (`message` says why)
     pub E_min_nonlinear_J: Option<f64>,
     /// fastest kink of that model, `min_u sqrt(k_lin(u)/m)`, shells/s
@@ -107,13 +106,13 @@ pub struct TheorySummary {
     /// its slope width `H / max q` at that speed, shells
     pub w_nonlinear_shells: Option<f64>,
     /// least kink energy of the discrete array (the lattice kink at rest,
-    /// [`lattice_rest_kink`]), J
+    /// [`crate::lattice_rest_kink`]), J
     pub E_min_lattice_J: Option<f64>,
     /// the exact-gas kink's speed with its energy scaled by
     /// `E_min_lattice / E_min_nonlinear` (the lattice's rest energy, the
     /// continuum's dependence on speed), shells/s
     pub c_lattice_shells_per_s: Option<f64>,
-    /// `N_stop` of the exact-gas kink ([`NonlinearKink::n_stop`]), shells
+    /// `N_stop` of the exact-gas kink ([`crate::NonlinearKink::n_stop`]), shells
     pub N_stop_nonlinear: Option<f64>,
     /// the same with the lattice's rest energy, shells
     pub N_stop_lattice: Option<f64>,
@@ -207,7 +206,7 @@ pub fn summary(
         N_stop_small_c: None,
     };
     let mut notes = Vec::new();
-    match nonlinear_part(landscape, air, m, e_in, beta) {
+    match predict(landscape, air, m, e_in, beta) {
         Ok(nl) => {
             s.E_min_nonlinear_J = Some(nl.e_min);
             s.c_max_nonlinear_shells_per_s = Some(nl.c_max);
@@ -264,74 +263,4 @@ pub fn summary(
     }
     join(&mut s, &notes);
     Ok(s)
-}
-
-/// The exact-gas and lattice numbers of a summary.
-struct NonlinearPart {
-    e_min: f64,
-    c_max: f64,
-    /// `(c, w)` at `E_in`, if a kink carries it
-    at: Option<(f64, f64)>,
-    e_lattice: Option<f64>,
-    c_lattice: Option<f64>,
-    n_stop: Option<f64>,
-    n_stop_lattice: Option<f64>,
-    notes: Vec<String>,
-}
-
-/// [`NonlinearKink`] and [`lattice_rest_kink`] at `e_in`.
-fn nonlinear_part(
-    landscape: &Landscape,
-    air: &AirSpring,
-    m: f64,
-    e_in: Option<f64>,
-    beta: Option<f64>,
-) -> Result<NonlinearPart, TheoryError> {
-    let nl = NonlinearKink::new(landscape, air, m)?;
-    let e_min = nl.e_min()?;
-    let at = match e_in {
-        Some(e) if e >= e_min => {
-            let c = nl.speed(e)?;
-            Some((c, nl.width(c)?))
-        }
-        _ => None,
-    };
-    let mut notes = Vec::new();
-    let e_lattice = match lattice_rest_kink(landscape, air, None) {
-        Ok(k) => Some(k.energy),
-        Err(e) => {
-            notes.push(format!("the lattice kink at rest failed: {e}"));
-            None
-        }
-    };
-    let c_lattice = match (e_in, e_lattice) {
-        (Some(e), Some(el)) if e >= el => nl.speed(e * e_min / el).ok(),
-        _ => None,
-    };
-    let (mut n_stop, mut n_stop_lattice) = (None, None);
-    if let (Some(e), Some(b)) = (e_in, beta) {
-        let mut n_stop_at = |scale: f64| match nl.n_stop(e, b, scale) {
-            Ok(n) => Some(n),
-            Err(err) => {
-                notes.push(format!("N_stop with the exact air spring: {err}"));
-                None
-            }
-        };
-        if e >= e_min {
-            n_stop = n_stop_at(1.0);
-        }
-        if let Some(el) = e_lattice.filter(|&el| e >= el) {
-            n_stop_lattice = n_stop_at(el / e_min);
-        }
-    }
-    Ok(NonlinearPart {
-        e_min,
-        c_max: nl.c_max(),
-        at,
-        e_lattice,
-        c_lattice,
-        n_stop,
-        n_stop_lattice,
-        notes,
-    })
 }
