@@ -7,7 +7,7 @@
 //! `r > R, z < 0` or `z > T`).
 //!
 //! `[PLATES=1] cargo run --release -p shell --example corner_diag -- H_mm T_mm N_ALONG N_THROUGH`
-//! (`PLATES=1`: `RimSupport::ClampedRimPlates`).
+//! (`PLATES=1`: `RimSupport::ClampedRimPlates`; `ROUNDED=1`: `RimSupport::RoundedPlates`).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 use shell::analysis::find_inverted_state;
 use shell::mesh::shell::{names, ShellMeshParams};
@@ -27,7 +27,9 @@ fn main() {
             n_through: a[3] as usize,
             ..ShellMeshParams::default()
         },
-        support: if std::env::var("PLATES").is_ok() {
+        support: if std::env::var("ROUNDED").is_ok() {
+            shell::RimSupport::RoundedPlates
+        } else if std::env::var("PLATES").is_ok() {
             shell::RimSupport::ClampedRimPlates
         } else {
             shell::RimSupport::ClampedRim

@@ -564,6 +564,23 @@ fn thickness_verdict(
                 pole * 1e3,
                 shell.params.profile.thickness * 1e3
             ));
+            let big_r = shell.params.profile.radius;
+            let bonded = matches!(
+                shell.params.support,
+                RimSupport::ClampedRim | RimSupport::ClampedRimPlates
+            );
+            if bonded
+                && j < CORNER_WARNING_JACOBIAN
+                && (r - big_r).abs() < 0.05 * big_r
+                && z < thickness
+            {
+                out.notes.push(format!(
+                    "element {element}, where the continuation ended, lies at the clamp corner: \
+                     with the bonded clamp that corner collapses at thinner shells the finer the \
+                     mesh (docs/fe.md, \"The clamp corner\"), so this end may be the mesh's, \
+                     not the shell's; --support rounded-plates has no corner singularity"
+                ));
+            }
             out.verdict = InvertedSearch::BranchFolds;
         }
         BranchSearch::BackToNatural => out.verdict = InvertedSearch::ReturnedToNatural,
@@ -579,6 +596,12 @@ fn thickness_verdict(
 /// Smallest Gauss-point `J` below which [`find_inverted_state`] calls the
 /// end of the thickness continuation an element collapse, not a fold.
 const COLLAPSED_JACOBIAN: f64 = 0.05;
+
+/// Smallest Gauss-point `J` at the clamp corner below which the end of the
+/// thickness continuation is flagged as possibly set by the corner
+/// singularity of the bonded clamp (the fine meshes of docs/fe.md, "The
+/// clamp corner", end with J 0.000 to 0.17 there).
+const CORNER_WARNING_JACOBIAN: f64 = 0.25;
 
 /// Smallest `J = det F` of the displacement field of `state` over the 3x3
 /// Gauss points of every element, its element, and that element's

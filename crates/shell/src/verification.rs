@@ -1193,6 +1193,76 @@ fn meridian_cases(cases: &mut Vec<VerificationCase>) {
     }
 }
 
+/// The clamp corner as smooth contact ([`crate::RimSupport::RoundedPlates`],
+/// docs/fe.md "The clamp corner"): the inverted state of H = 15 mm,
+/// T = 4.2 mm (T/R = 0.1653) exists on every mesh, and its pole converges.
+/// Meshes 32 x 4 and 48 x 6 (and 64 x 8 unless `quick`); the case is the
+/// pole change between the two finest, against 0.3 mm (it is 0.146 mm
+/// from 32 x 4 to 48 x 6 and 0.082 mm from 48 x 6 to 64 x 8).
+fn clamp_corner_cases(cases: &mut Vec<VerificationCase>, quick: bool) {
+    use crate::mesh::shell::ShellMeshParams;
+    let name = "clamp corner (rounded plates)";
+    let q = "T/R = 0.1653 inverted pole change, two finest meshes (mm)";
+    let meshes: &[(usize, usize)] = if quick {
+        &[(32, 4), (48, 6)]
+    } else {
+        &[(32, 4), (48, 6), (64, 8)]
+    };
+    let run = || -> Result<Vec<f64>, ShellError> {
+        let mut poles = Vec::new();
+        for &(n_along, n_through) in meshes {
+            let s = crate::shells::SingleShell::new(crate::shells::SingleShellParams {
+                profile: crate::profile::ShellProfile::new(25.4e-3, 15e-3, 4.2e-3, 20e-3)
+                    .map_err(|e| ShellError::InvalidInput(e.to_string()))?,
+                mesh: ShellMeshParams {
+                    n_along,
+                    n_through,
+                    ..ShellMeshParams::default()
+                },
+                support: crate::RimSupport::RoundedPlates,
+                ..Default::default()
+            })?;
+            let r = crate::analysis::find_inverted_state(&s, &Default::default());
+            let state = r.state.ok_or_else(|| {
+                ShellError::InvalidInput(format!(
+                    "no inverted state on {n_along} x {n_through}: {}",
+                    r.notes.join("; ")
+                ))
+            })?;
+            poles.push(s.pole_displacement(&state));
+        }
+        Ok(poles)
+    };
+    match run() {
+        Ok(poles) => {
+            let n = poles.len();
+            let change = (poles[n - 1] - poles[n - 2]).abs() * 1e3;
+            cases.push(VerificationCase::new(
+                name,
+                q,
+                change,
+                Bound::AtMost,
+                0.3,
+                None,
+                format!(
+                    "H 15 mm, T 4.2 mm, inverted pole {} mm on {}",
+                    poles
+                        .iter()
+                        .map(|p| format!("{:.3}", p * 1e3))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    meshes
+                        .iter()
+                        .map(|(a, b)| format!("{a}x{b}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ))
+        }
+        Err(e) => cases.push(VerificationCase::error(name, q, Bound::AtMost, 0.3, &e)),
+    }
+}
+
 pub fn run_report(quick: bool) -> VerificationReport {
     let t0 = Instant::now();
     let mut cases = Vec::new();
@@ -1331,6 +1401,7 @@ pub fn run_report(quick: bool) -> VerificationReport {
     }
 
     meridian_cases(&mut cases);
+    clamp_corner_cases(&mut cases, quick);
 
     let name = "patch test";
     let (qi, qj) = (

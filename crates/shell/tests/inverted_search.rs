@@ -25,9 +25,19 @@ fn shell(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell 
 }
 
 fn with_plates(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell {
+    with_support(h_mm, t_mm, n_along, n_through, RimSupport::ClampedRimPlates)
+}
+
+fn with_support(
+    h_mm: f64,
+    t_mm: f64,
+    n_along: usize,
+    n_through: usize,
+    support: RimSupport,
+) -> SingleShell {
     let s = shell(h_mm, t_mm, n_along, n_through);
     s.rebuilt(SingleShellParams {
-        support: RimSupport::ClampedRimPlates,
+        support,
         ..s.params
     })
     .unwrap()
@@ -135,9 +145,9 @@ fn default_mesh_thick_shells() {
 
 /// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.75 mm,
 /// where the inner element at the clamp corner collapses, pushed into the
-/// lower plate. With the plates it ends at T = 3.54 mm, where that element
-/// folds (smallest Gauss-point Jacobian 0.085): no inverted state at T =
-/// 4.2 mm on this mesh either way. At T = 3.5 mm with the plates the
+/// lower plate. With the (sharp-edged) plates it ends at T = 3.93 mm,
+/// where that element collapses too (Gauss-point J 0.002): no inverted
+/// state at T = 4.2 mm on this mesh either way. At T = 3.5 mm with the plates the
 /// inverted state presses the inner surface against the lower plate's
 /// edge and stays out of it (without them a node ends 0.027 mm inside).
 #[test]
@@ -152,6 +162,14 @@ fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
         "{:?}",
         r.notes
     );
+    // and says that the end may be the corner's
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.contains("lies at the clamp corner")),
+        "{:?}",
+        r.notes
+    );
     // 48 x 6 without the plates: an inverted state, partly inside the
     // lower plate (reported in the analysis' notes)
     let s48 = shell(15.0, 4.2, 48, 6);
@@ -163,10 +181,50 @@ fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
     let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
     let t_end = r.thickness_continuation.unwrap().1;
-    assert!((t_end - 3.54e-3).abs() < 0.05e-3, "{t_end:e}");
+    assert!((t_end - 3.93e-3).abs() < 0.05e-3, "{t_end:e}");
+    assert!(
+        r.notes.iter().any(|n| n.contains("collapses")),
+        "{:?}",
+        r.notes
+    );
     let s = with_plates(15.0, 3.5, 64, 8);
     let r = find_inverted_state(&s, &p);
     assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
     let pen = s.problem.plate_penetration(r.state.as_ref().unwrap());
     assert!(pen < 1e-6, "{pen:e}");
+}
+
+/// The clamp corner as smooth contact (`RimSupport::RoundedPlates`): the
+/// inverted state of H = 15 mm, T = 4.2 mm (T/R = 0.165) exists on every
+/// mesh from 24 x 3 to 112 x 14 (docs/fe.md, "The clamp corner"); here
+/// 32 x 4, 48 x 6 and 64 x 8, its pole converging (-28.714, -28.568,
+/// -28.486 mm: the differences fall from 0.146 to 0.082 mm), and the
+/// rounded edges penetrated by at most 1e-5 m.
+#[test]
+#[ignore = "three meshes up to 64 x 8, about 20 s in release"]
+fn rounded_plates_keep_the_thick_shell_bistable_under_refinement() {
+    let p = AnalysisParams::default();
+    let mut poles = Vec::new();
+    for (na, nt) in [(32, 4), (48, 6), (64, 8)] {
+        let s = with_support(15.0, 4.2, na, nt, RimSupport::RoundedPlates);
+        let r = find_inverted_state(&s, &p);
+        assert_eq!(r.verdict, InvertedSearch::Found, "{na}x{nt}: {:?}", r.notes);
+        let st = r.state.as_ref().unwrap();
+        let pen = s.problem.plate_penetration(st);
+        assert!(pen < 1e-5, "{na}x{nt}: {pen:e}");
+        poles.push(s.pole_displacement(st));
+    }
+    println!("poles {poles:?}");
+    let (d1, d2) = ((poles[1] - poles[0]).abs(), (poles[2] - poles[1]).abs());
+    assert!(d2 < 0.7 * d1 && d1 < 2e-4, "{poles:?}");
+}
+
+#[test]
+fn rounded_plates_find_the_inverted_state_of_a_thin_shell() {
+    let s = with_support(15.0, 2.0, 16, 2, RimSupport::RoundedPlates);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
+    let st = r.state.as_ref().unwrap();
+    assert!(s.pole_displacement(st) < -1.8 * 15e-3);
+    assert!(s.problem.plate_penetration(st) < 1e-5);
 }

@@ -81,6 +81,25 @@ pub mod names {
     /// Curve: rim bottom from the rim edge to the foot, then the inner dome
     /// to the pole (cavity closed by the base plane under the whole shell).
     pub const CAVITY_WITH_RIM: &str = "cavity_with_rim";
+    /// Curve: rim top from the rim edge to `(R, T)`, then the outer dome
+    /// to the pole.
+    pub const OUTER_WITH_RIM: &str = "outer_with_rim";
+    /// Rim top nodes held by the flat faces of rounded plates
+    /// ([`crate::RimSupport::RoundedPlates`], which adds this set).
+    pub const RIM_TOP_HELD: &str = "rim_top_held";
+    /// Rim bottom nodes held by the flat faces of rounded plates.
+    pub const RIM_BOTTOM_HELD: &str = "rim_bottom_held";
+    /// Rim top nodes that slide radially on the flat face of a rounded
+    /// plate (`u_z = 0`).
+    pub const RIM_TOP_SLIDING: &str = "rim_top_sliding";
+    /// Rim bottom nodes that slide radially on the flat face of a rounded plate.
+    pub const RIM_BOTTOM_SLIDING: &str = "rim_bottom_sliding";
+    /// Inner dome nodes and the rim bottom nodes the rounded edge can touch
+    /// (rounded plates).
+    pub const INNER_FREE: &str = "inner_free";
+    /// Outer dome nodes and the rim top nodes the rounded edge can touch
+    /// (rounded plates).
+    pub const OUTER_FREE: &str = "outer_free";
 }
 
 /// Smallest sensible `n_along`.
@@ -300,7 +319,19 @@ pub fn single_shell_on(
             ]
         })
         .collect();
+    let mut outer_with_rim: Vec<[usize; 3]> = (n_dome..n_along)
+        .rev()
+        .map(|e| {
+            [
+                id(2 * e + 2, nj - 1),
+                id(2 * e + 1, nj - 1),
+                id(2 * e, nj - 1),
+            ]
+        })
+        .collect();
+    outer_with_rim.extend_from_slice(&outer_segments);
     let mut curves = BTreeMap::new();
+    curves.insert(names::OUTER_WITH_RIM.into(), outer_with_rim);
     curves.insert(names::OUTER_SURFACE.into(), outer_segments);
     curves.insert(names::CAVITY.into(), dome_segments);
     curves.insert(names::CAVITY_WITH_RIM.into(), with_rim);

@@ -241,7 +241,10 @@ impl SingleShell {
                 params.shear_modulus
             )));
         }
-        let mesh = single_shell_on(&params.profile, meridian.as_deref(), &params.mesh)?;
+        let mut mesh = single_shell_on(&params.profile, meridian.as_deref(), &params.mesh)?;
+        params
+            .support
+            .add_node_sets(&mut mesh, params.profile.radius, params.profile.rim);
         let mut problem = Problem::new(
             mesh,
             NeoHookean::new(params.shear_modulus),

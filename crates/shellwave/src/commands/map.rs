@@ -250,6 +250,7 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
     let support = match s.support {
         RimSupport::ClampedRim => "clamped_rim",
         RimSupport::ClampedRimPlates => "clamped_rim_plates",
+        RimSupport::RoundedPlates => "rounded_plates",
         RimSupport::OuterEdgeClamped => "outer_edge_clamped",
         RimSupport::RimOnBase => "rim_on_base",
     };
@@ -508,6 +509,7 @@ pub fn plan(args: &MapArgs) -> Result<MapPlan> {
                 bail!("double shells are analysed with the rim clamped (spec 1.2); drop --support")
             }
             crate::commands::shell::Support::ClampedPlates => RimSupport::ClampedRimPlates,
+            crate::commands::shell::Support::RoundedPlates => RimSupport::RoundedPlates,
             crate::commands::shell::Support::OuterEdge => RimSupport::OuterEdgeClamped,
             crate::commands::shell::Support::OnBase => RimSupport::RimOnBase,
         },

@@ -55,6 +55,8 @@ pub enum Support {
     ClampedRim,
     /// clamped-rim, and the dome kept out of the rigid plates (contact at the clamp corner)
     ClampedPlates,
+    /// rim between rigid plates with edges rounded to R/25 (1 mm) (clamped where the flat faces hold it; contact nearer the hole)
+    RoundedPlates,
     /// only the outer edge r = R + S clamped
     OuterEdge,
     /// the rim resting on a rigid base (outer edge clamped; the rim may lift off, not sink)
@@ -753,6 +755,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
     let support = match args.support {
         Support::ClampedRim => RimSupport::ClampedRim,
         Support::ClampedPlates => RimSupport::ClampedRimPlates,
+        Support::RoundedPlates => RimSupport::RoundedPlates,
         Support::OuterEdge => RimSupport::OuterEdgeClamped,
         Support::OnBase => RimSupport::RimOnBase,
     };
