@@ -245,15 +245,20 @@ pub struct MapPoint {
     pub t: f64,
 }
 
-/// The key of a point: its geometry and every setting that changes the result.
-pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
-    let support = match s.support {
+/// A file-name-safe name of a rim support.
+pub fn support_tag(support: RimSupport) -> &'static str {
+    match support {
         RimSupport::ClampedRim => "clamped_rim",
         RimSupport::ClampedRimPlates => "clamped_rim_plates",
         RimSupport::RoundedPlates => "rounded_plates",
         RimSupport::OuterEdgeClamped => "outer_edge_clamped",
         RimSupport::RimOnBase => "rim_on_base",
-    };
+    }
+}
+
+/// The key of a point: its geometry and every setting that changes the result.
+pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
+    let support = support_tag(s.support);
     match s.kind {
         MapKind::Single => format!(
             "single|H={}|T={}|R={}|S={}|mu={}|mesh={}x{}|{support}",

@@ -9,9 +9,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use plot::{Figure, Series};
+use rayon::prelude::*;
 use shell::analysis::ShellAnalysis;
 use shell::profile::ShellProfile;
-use shell::{analyse_single, AnalysisParams, SingleShell, SingleShellParams};
+use shell::{analyse_single, AnalysisParams, RimSupport, SingleShell, SingleShellParams};
 
 use crate::commands::map::{self, MapArgs, MapRecord};
 use crate::figures::{Detail, Made};
@@ -20,16 +21,35 @@ use shell::mesh::shell::ShellMeshParams;
 /// `R` of the study's shells (m).
 const R: f64 = 0.0254;
 
-fn analysis_for(t: f64, records: &Path, mesh: ShellMeshParams) -> Result<ShellAnalysis> {
-    let file = records.join(format!("fig1_T{:.0}um_mesh{}.json", t * 1e6, mesh.tag()));
+fn analysis_for(
+    t: f64,
+    records: &Path,
+    mesh: ShellMeshParams,
+    support: RimSupport,
+) -> Result<ShellAnalysis> {
+    // the default support keeps its old record name (seeded records)
+    let tag = match support {
+        RimSupport::ClampedRim => String::new(),
+        _ => format!("_{}", crate::commands::map::support_tag(support)),
+    };
+    let file = records.join(format!(
+        "fig1_T{:.0}um_mesh{}{tag}.json",
+        t * 1e6,
+        mesh.tag()
+    ));
     crate::figures::recorded(&file, || {
         let profile = ShellProfile::new(R, 0.59 * R, t, 0.02).context("fig1 geometry")?;
         let shell = SingleShell::new(SingleShellParams {
             profile,
             mesh,
+            support,
             ..SingleShellParams::default()
         })?;
-        eprintln!("fig1: FE analysis of H/R = 0.59, T/R = {:.4}", t / R);
+        eprintln!(
+            "fig1: FE analysis of H/R = 0.59, T/R = {:.4} ({})",
+            t / R,
+            crate::commands::map::support_tag(support)
+        );
         Ok(analyse_single(
             &shell,
             &AnalysisParams {
@@ -38,6 +58,24 @@ fn analysis_for(t: f64, records: &Path, mesh: ShellMeshParams) -> Result<ShellAn
             },
         )?)
     })
+}
+
+/// One caption clause of figure 1.
+fn verdict_text(a: &ShellAnalysis) -> String {
+    format!(
+        "{} (inverted-state search: {:?}){}",
+        if a.bistable {
+            "bistable"
+        } else {
+            "not bistable"
+        },
+        a.inverted_search,
+        match (a.energy_barrier_j, a.energy_release_j) {
+            (Some(b), Some(r)) => format!(", U_b = {:.3} mJ, U_r = {:.3} mJ", b * 1e3, r * 1e3),
+            (None, Some(r)) => format!(", U_b not found, U_r = {:.3} mJ", r * 1e3),
+            _ => String::new(),
+        }
+    )
 }
 
 /// Item 1: `U(u_pole)` of single shells, H/R = 0.59, T/R = 0.0787 and 0.1653.
@@ -51,8 +89,20 @@ pub fn fig1(out: &Path, detail: Detail) -> Result<Made> {
         "U (mJ)",
     );
     let mut caption = Vec::new();
+    // the four FE analyses are independent: run them on all cores
+    let cases: Vec<(f64, RimSupport)> = [0.0787, 0.1653]
+        .into_iter()
+        .flat_map(|t| [(t, RimSupport::ClampedRim), (t, RimSupport::RoundedPlates)])
+        .collect();
+    let mut analyses = cases
+        .par_iter()
+        .map(|&(t_over_r, support)| analysis_for(t_over_r * R, &records, mesh, support))
+        .collect::<Result<Vec<_>>>()?
+        .into_iter();
     for (i, t_over_r) in [0.0787, 0.1653].into_iter().enumerate() {
-        let a = analysis_for(t_over_r * R, &records, mesh)?;
+        let (Some(a), Some(b)) = (analyses.next(), analyses.next()) else {
+            anyhow::bail!("fig1: an analysis is missing");
+        };
         made.number(&format!("T/R={t_over_r}_bistable"), a.bistable);
         made.number(&format!("T/R={t_over_r}_U_b_J"), a.energy_barrier_j);
         made.number(&format!("T/R={t_over_r}_U_r_J"), a.energy_release_j);
@@ -89,22 +139,42 @@ pub fn fig1(out: &Path, detail: Detail) -> Result<Made> {
                 .dashed(),
             );
         }
+        // the clamp corner as smooth contact (docs/fe.md, "The clamp
+        // corner"): the verdict that survives refinement
+        made.number(
+            &format!("T/R={t_over_r}_rounded_plates_bistable"),
+            b.bistable,
+        );
+        made.number(
+            &format!("T/R={t_over_r}_rounded_plates_U_b_J"),
+            b.energy_barrier_j,
+        );
+        made.number(
+            &format!("T/R={t_over_r}_rounded_plates_U_r_J"),
+            b.energy_release_j,
+        );
+        if !b.mep.is_empty() {
+            fig.push(
+                Series::line(
+                    format!("{label}, rounded plates: minimum energy path"),
+                    b.mep.iter().map(|p| p.u_pole_m * 1e3).collect::<Vec<_>>(),
+                    b.mep.iter().map(|p| p.energy_j * 1e3).collect::<Vec<_>>(),
+                )
+                .color(i)
+                .dashed(),
+            );
+        }
         caption.push(format!(
-            "T/R = {t_over_r}: {} (inverted-state search: {:?}){}",
-            if a.bistable {
-                "bistable"
-            } else {
-                "not bistable"
-            },
-            a.inverted_search,
-            match (a.energy_barrier_j, a.energy_release_j) {
-                (Some(b), Some(r)) => format!(", U_b = {:.3} mJ, U_r = {:.3} mJ", b * 1e3, r * 1e3),
-                _ => String::new(),
-            }
+            "T/R = {t_over_r}: {}; with rounded plates (dashed) {}",
+            verdict_text(&a),
+            verdict_text(&b)
         ));
     }
     let fig = fig.caption(format!(
-        "FE, clamped rim, mesh {}. {}",
+        "FE, mesh {}; solid: clamped rim (bonded, the default); dashed: rim between plates with \
+         rounded edges, frictionless near the hole (--support rounded-plates; with the bonded \
+         clamp the T/R = 0.1653 verdict changes with the mesh from 64 x 8 up, with the rounded \
+         plates it is bistable on every mesh from 24 x 3 to 112 x 14, docs/fe.md). {}",
         Detail::mesh_text(&mesh),
         caption.join("; ")
     ));
