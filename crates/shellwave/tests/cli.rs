@@ -44,10 +44,20 @@ fn default_run_is_the_published_n10_case() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("builtin:paper-double"), "{text}");
     assert!(!text.contains("stand-in"), "{text}");
-    // the stand-in is still available by name, and says so
+    assert!(
+        !text.contains("modified by the command-line flags"),
+        "{text}"
+    );
+    // the stand-in is still available by name, and says so; the header,
+    // the scenario's description, says that a flag changed the case
     let out = shellwave(&["chain", "--landscape", "builtin:paper-standin"]);
     assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).contains("stand-in"));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stand-in"), "{text}");
+    assert!(
+        text.contains("(modified by the command-line flags)"),
+        "{text}"
+    );
 }
 
 #[test]

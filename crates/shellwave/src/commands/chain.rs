@@ -66,7 +66,10 @@ pub fn run(args: ChainArgs) -> Result<()> {
     }
     let name = args.scenario.as_deref().unwrap_or(DEFAULT);
     let mut file = ScenarioFile::load(name)?;
+    let before = format!("{file:?}");
     file.apply(&args.overrides)?;
+    // the description is the file's: say when the flags changed the case
+    let modified = format!("{file:?}") != before;
     let mut sc = file.build()?;
     sc.solver.energy = !args.no_energy;
     if args.out.is_some() && sc.solver.dt_out.is_none() {
@@ -103,7 +106,7 @@ pub fn run(args: ChainArgs) -> Result<()> {
         };
         println!("{}", serde_json::to_string(&j)?);
     } else {
-        print_summary(&file, &r);
+        print_summary(&file, &r, modified);
         if let Some(dir) = &args.out {
             println!("results written to {}", dir.display());
         }
@@ -138,10 +141,15 @@ fn fmt_opt(x: Option<f64>, scale: f64, prec: usize) -> String {
         .unwrap_or_else(|| "-".into())
 }
 
-fn print_summary(file: &ScenarioFile, r: &ChainResult) {
+fn print_summary(file: &ScenarioFile, r: &ChainResult, modified: bool) {
     println!(
-        "shellwave chain — {}",
-        file.description.as_deref().unwrap_or(&file.origin)
+        "shellwave chain — {}{}",
+        file.description.as_deref().unwrap_or(&file.origin),
+        if modified {
+            " (modified by the command-line flags)"
+        } else {
+            ""
+        }
     );
     println!(
         "  {} shells, {:?} wave, {:?} coupling, landscape {}",
