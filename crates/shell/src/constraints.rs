@@ -138,25 +138,22 @@ impl RimSupport {
             side,
             fillet,
         };
-        match self {
-            Self::ClampedRimPlates => {
-                let rho = Self::PLATE_FILLET * t;
-                let both = vec![plate(0.0, -1.0, rho), plate(t, 1.0, rho)];
-                vec![
-                    (names::INNER, names::CAVITY, both.clone()),
-                    (names::OUTER, names::OUTER_SURFACE, both),
-                ]
-            }
-            Self::RoundedPlates => {
-                let rho = Self::ROUNDED_FILLET * radius;
-                let both = vec![plate(0.0, -1.0, rho), plate(t, 1.0, rho)];
-                vec![
-                    (names::INNER_FREE, names::CAVITY_WITH_RIM, both.clone()),
-                    (names::OUTER_FREE, names::OUTER_WITH_RIM, both),
-                ]
-            }
-            _ => Vec::new(),
-        }
+        // (fillet, inner surface set and curve, outer surface set and curve)
+        let (rho, inner, outer) = match self {
+            Self::ClampedRimPlates => (
+                Self::PLATE_FILLET * t,
+                (names::INNER, names::CAVITY),
+                (names::OUTER, names::OUTER_SURFACE),
+            ),
+            Self::RoundedPlates => (
+                Self::ROUNDED_FILLET * radius,
+                (names::INNER_FREE, names::CAVITY_WITH_RIM),
+                (names::OUTER_FREE, names::OUTER_WITH_RIM),
+            ),
+            _ => return Vec::new(),
+        };
+        let both = vec![plate(0.0, -1.0, rho), plate(t, 1.0, rho)];
+        vec![(inner.0, inner.1, both.clone()), (outer.0, outer.1, both)]
     }
 
     /// Fillet radius of the plate edges of [`Self::RoundedPlates`] over the

@@ -300,35 +300,19 @@ pub fn single_shell_on(
             .map(|i| id(i, 0))
             .collect(),
     );
-    let dome_segments: Vec<[usize; 3]> = (0..n_dome)
-        .rev()
-        .map(|e| [id(2 * e + 2, 0), id(2 * e + 1, 0), id(2 * e, 0)])
-        .collect();
-    let mut with_rim: Vec<[usize; 3]> = (n_dome..n_along)
-        .rev()
-        .map(|e| [id(2 * e + 2, 0), id(2 * e + 1, 0), id(2 * e, 0)])
-        .collect();
+    // the segments of layer j (0: inner, nj - 1: outer) over elements
+    // `range` along the meridian, from the outer end toward the pole
+    let segments = |range: std::ops::Range<usize>, j: usize| -> Vec<[usize; 3]> {
+        range
+            .rev()
+            .map(|e| [id(2 * e + 2, j), id(2 * e + 1, j), id(2 * e, j)])
+            .collect()
+    };
+    let dome_segments = segments(0..n_dome, 0);
+    let mut with_rim = segments(n_dome..n_along, 0);
     with_rim.extend_from_slice(&dome_segments);
-    let outer_segments: Vec<[usize; 3]> = (0..n_dome)
-        .rev()
-        .map(|e| {
-            [
-                id(2 * e + 2, nj - 1),
-                id(2 * e + 1, nj - 1),
-                id(2 * e, nj - 1),
-            ]
-        })
-        .collect();
-    let mut outer_with_rim: Vec<[usize; 3]> = (n_dome..n_along)
-        .rev()
-        .map(|e| {
-            [
-                id(2 * e + 2, nj - 1),
-                id(2 * e + 1, nj - 1),
-                id(2 * e, nj - 1),
-            ]
-        })
-        .collect();
+    let outer_segments = segments(0..n_dome, nj - 1);
+    let mut outer_with_rim = segments(n_dome..n_along, nj - 1);
     outer_with_rim.extend_from_slice(&outer_segments);
     let mut curves = BTreeMap::new();
     curves.insert(names::OUTER_WITH_RIM.into(), outer_with_rim);
