@@ -990,6 +990,7 @@ pub fn analyse_single_observed(
         volume_scale: None,
         mu_rht: shell.params.shear_modulus * profile.radius * profile.height * profile.thickness,
         support: shell.params.support,
+        wide_jumps: false,
         natural_source: "as fabricated",
         inverted_source: "inverted state (from the mirrored shape)",
         saddle_fallback: Some(&saddle_fallback),
@@ -1085,6 +1086,10 @@ pub(crate) struct Case<'a> {
     pub mu_rht: f64,
     /// Support (reported).
     pub support: RimSupport,
+    /// [`SnapPathParams::wide_jumps`] for the branches and the path:
+    /// `true` for double and tunable shells, whose branches cross wide
+    /// stretches of crease modes.
+    pub wide_jumps: bool,
     /// Labels of the two states in [`StationaryState::source`].
     pub natural_source: &'static str,
     pub inverted_source: &'static str,
@@ -1139,6 +1144,7 @@ pub(crate) fn analyse_case(
     // 2. branches
     let mut snap = SnapPathParams::for_scales(v_scale, h);
     snap.newton = params.newton;
+    snap.wide_jumps = case.wide_jumps;
     // a step that needs more is better halved
     snap.newton.max_iterations = snap.newton.max_iterations.min(12);
     snap.land_snaps = false;
@@ -2023,6 +2029,7 @@ fn analyse_double_with(
             * 2.0
             * profile.thickness,
         support: RimSupport::ClampedRim,
+        wide_jumps: true,
         natural_source: "up state (released from the flat state)",
         inverted_source: "down state (mirror image of the up state)",
         saddle_fallback: if fallback {
@@ -2243,6 +2250,7 @@ pub fn analyse_tunable(
         volume_scale: Some(d.profile.cavity_volume()),
         mu_rht: d.shear_modulus * d.profile.radius * d.profile.height * 2.0 * d.profile.thickness,
         support: RimSupport::ClampedRim,
+        wide_jumps: true,
         natural_source: "natural state (the double shell up, pre-fills injected)",
         inverted_source: "inverted state (the mirrored stack, pre-fills injected)",
         saddle_fallback: None,

@@ -286,3 +286,28 @@ fn a_free_rim_shells_saddle_comes_from_the_pole_controlled_path() {
     assert!(ub > ur && ur > 0.0, "U_b {ub}, U_r {ur}");
     assert!((ub - saddle.energy_j).abs() < 1e-12);
 }
+
+/// Narrow jumps (`SnapPathParams::wide_jumps = false`, the single-shell
+/// analysis' setting) find the same volume limit point as wide ones, with
+/// fewer Newton iterations spent on the failed jumps before it (the jumps
+/// are not counted in the points, so the points agree exactly).
+#[test]
+fn narrow_jumps_find_the_same_volume_limit() {
+    use shell::continuation::{trace_volume_legs, SnapPathParams};
+    let shell = coarse();
+    let p = &shell.problem;
+    let v0 = p.cavity_volume(&p.reference_state());
+    let monitor = |s: &shell::State| shell.pole_displacement(s);
+    let trace = |wide: bool| {
+        let mut sp = SnapPathParams::for_scales(v0, shell.params.profile.height);
+        sp.land_snaps = false;
+        sp.wide_jumps = wide;
+        trace_volume_legs(p, &p.reference_state(), &[-2.0 * v0], &sp, monitor).unwrap()
+    };
+    let (wide, narrow) = (trace(true), trace(false));
+    assert_eq!(wide.jumps, 0);
+    assert_eq!(narrow.jumps, 0);
+    let (lw, ln) = (wide.limit_point.unwrap(), narrow.limit_point.unwrap());
+    assert_eq!(lw, ln);
+    assert_eq!(wide.points, narrow.points);
+}

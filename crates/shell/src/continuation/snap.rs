@@ -56,6 +56,15 @@ pub struct SnapPathParams {
     /// Land snaps (default); `false`: end the trace at the first volume
     /// limit point ([`VolumePath::limit_point`]), e.g. to trace one branch.
     pub land_snaps: bool,
+    /// How hard to try to step over a stall (default `true`): jumps of up
+    /// to 4 largest steps, Newton with up to 30 iterations. A stretch where
+    /// mesh-scale crease modes cross zero one after the other (double and
+    /// tunable shells) needs it. `false`: jumps of at most one largest
+    /// step, at most 12 iterations. Every genuine volume limit point pays
+    /// for the failed jumps before it is accepted as one: on the fabricated
+    /// single shell the wide jumps took 9 of the 15 s of its four branches,
+    /// and found nothing.
+    pub wide_jumps: bool,
 }
 
 impl SnapPathParams {
@@ -76,6 +85,7 @@ impl SnapPathParams {
             max_steps: 2000,
             relax: RelaxParams::default(),
             land_snaps: true,
+            wide_jumps: true,
         }
     }
 }
@@ -266,14 +276,18 @@ pub fn trace_volume_legs<M: Material>(
                         jump_newton.stagnation_check = false;
                         jump_newton.levenberg_marquardt = true;
                         jump_newton.max_iterations = jump_newton.max_iterations.max(30);
+                        if !p.wide_jumps {
+                            jump_newton.max_iterations = p.newton.max_iterations.min(12);
+                        }
                         // jumps of 2 .. 128 stall steps (capped at the largest
-                        // step), then of 2 .. 4 largest steps: a stretch where
-                        // mesh-scale modes cross zero one after the other can
-                        // be wider than one step
+                        // step), then (wide_jumps) of 2 .. 4 largest steps: a
+                        // stretch where mesh-scale modes cross zero one after
+                        // the other can be wider than one step
                         let lengths = [2.0, 8.0, 32.0, 128.0]
                             .map(|f| (f * last_step).min(p.max_step))
                             .into_iter()
-                            .chain([2.0, 3.0, 4.0].map(|f| f * p.max_step));
+                            .chain([2.0, 3.0, 4.0].map(|f| f * p.max_step))
+                            .filter(|&l| p.wide_jumps || l <= p.max_step);
                         let mut tried = f64::NEG_INFINITY;
                         for length in lengths {
                             if length <= tried {
