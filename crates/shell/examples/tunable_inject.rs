@@ -5,6 +5,8 @@
 //! stability index along the way.
 //!
 //! `cargo run --release -p shell --example tunable_inject -- PREFILL2_ml STEP_ml`
+//! (`KAPPA=10`: the double shell with the dilatation penalty, in units of
+//! its shear modulus)
 
 use shell::shells::tunable::{TunableShell, TunableShellParams};
 use shell::solver::{newton, NewtonParams};
@@ -18,7 +20,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let total = a.first().copied().unwrap_or(20.0) * 1e-6;
     let step = a.get(1).copied().unwrap_or(0.25) * 1e-6;
     let clock = std::time::Instant::now();
-    let mut t = TunableShell::new(TunableShellParams::default())?;
+    let mut tp = TunableShellParams::default();
+    if let Some(k) = std::env::var("KAPPA").ok().and_then(|k| k.parse().ok()) {
+        tp.double.dilatation_penalty = k;
+    }
+    let mut t = TunableShell::new(tp)?;
     let (dry, it) = t.natural_state(&NewtonParams::default())?;
     println!(
         "dry natural state: {it} iterations, {:.1} s, pole {:.3} mm",

@@ -535,7 +535,8 @@ impl<M: Material> Problem<M> {
 
     /// The same problem with the nodes of mesh curve `slave` kept on the
     /// `side` of mesh curve `master` by a frictionless penalty of stiffness
-    /// `stiffness` (Pa/m), for penetrations up to `reach` (m)
+    /// `stiffness` (Pa/m), for penetrations up to `reach` (m), the law
+    /// smoothed over a standoff `smoothing` (m; 0 for the plain penalty)
     /// ([`crate::contact`]).
     pub fn with_surface_contact(
         mut self,
@@ -544,13 +545,15 @@ impl<M: Material> Problem<M> {
         side: f64,
         stiffness: f64,
         reach: f64,
+        smoothing: f64,
     ) -> Result<Self, ShellError> {
         if !(stiffness.is_finite() && stiffness > 0.0 && reach.is_finite() && reach > 0.0)
             || side.abs() != 1.0
+            || !(smoothing.is_finite() && smoothing >= 0.0)
         {
             return Err(ShellError::InvalidInput(format!(
                 "contact of {slave:?} on {master:?}: stiffness {stiffness} and reach {reach} must \
-                 be positive and side {side} +-1"
+                 be positive, smoothing {smoothing} non-negative and side {side} +-1"
             )));
         }
         let (nodes, weights) = self.curve_weights(slave)?;
@@ -567,6 +570,7 @@ impl<M: Material> Problem<M> {
             side,
             stiffness,
             reach,
+            smoothing,
         });
         Ok(self)
     }
@@ -1314,7 +1318,7 @@ mod tests {
             .into_iter()
             .map(|side| {
                 two_spheres()
-                    .with_surface_contact("outer1", "inner2", side, 50.0, 0.3)
+                    .with_surface_contact("outer1", "inner2", side, 50.0, 0.3, 0.0)
                     .unwrap()
             })
             .find(|p| {

@@ -11,9 +11,23 @@
 //!
 //! positive on the allowed side (`side = +1`: the left of the curve's
 //! direction of travel turned clockwise, i.e. `+z` for a curve running
-//! toward `-r`). A node with `-reach < g < 0` stores the penalty energy
-//! `k/2 A_s g^2`, with `A_s` its tributary area on the reference slave
-//! surface (`2 pi r ds`), so that `k (-g)` is the contact pressure (Pa).
+//! toward `-r`). A node with `-reach < g < delta` stores the penalty
+//! energy `A_s psi(g)`, with `A_s` its tributary area on the reference
+//! slave surface (`2 pi r ds`), so that `-psi'(g)` is the contact pressure
+//! (Pa). The law is smoothed over a standoff `delta >= 0`
+//! ([`SurfaceContact::smoothing`]):
+//!
+//! * `psi = 0` for `g >= delta`;
+//! * `psi = k (delta - g)^3 / (6 delta)` for `0 <= g < delta`;
+//! * `psi = k/2 (g - delta/2)^2 + k delta^2 / 24` for `g < 0`,
+//!
+//! so that `psi'' = k (delta - g)/delta` ramps continuously from 0 at the
+//! standoff to the penalty `k` at touch-down: the energy is C2, and Newton
+//! does not chatter on nodes that enter and leave the contact (the plain
+//! law, `delta = 0`, `psi = k/2 g^2` for `g < 0`, has a stiffness that
+//! jumps from 0 to `k` there). A contact pressure below `k delta / 2` is
+//! carried at a positive gap, so the surfaces never overlap at such
+//! pressures.
 //! Its gradient is exact: `dg/dx_s = n`, `dg/dx_a = -N_a(xi*) n` where
 //! `xi*` is an interior closest point (the tangential term vanishes
 //! there), plus the rotation of `n` with the segment where `xi*` is held
@@ -45,6 +59,9 @@ pub struct SurfaceContact {
     /// Deepest penetration counted (m): a slave node farther behind the
     /// master than this is taken to face another part of it.
     pub reach: f64,
+    /// Standoff `delta` (m) over which the law is smoothed (module doc);
+    /// 0 gives the plain penalty.
+    pub smoothing: f64,
 }
 
 /// One active slave node: its gap and the 8 coordinates it depends on.
@@ -145,7 +162,38 @@ impl SurfaceContact {
         best.map(|(k, xi, g, _)| (k, xi, g))
     }
 
-    /// The active slave nodes at current positions `pos(node)`.
+    /// The penalty energy per unit reference area at gap `g` (J/m^2;
+    /// module doc).
+    pub fn energy_density(&self, g: f64) -> f64 {
+        let (k, d) = (self.stiffness, self.smoothing);
+        if g >= d {
+            0.0
+        } else if g >= 0.0 {
+            k * (d - g).powi(3) / (6.0 * d)
+        } else {
+            0.5 * k * (g - 0.5 * d).powi(2) + k * d * d / 24.0
+        }
+    }
+
+    /// `psi'(g)` (Pa; negative where the surfaces push each other apart).
+    pub fn force_density(&self, g: f64) -> f64 {
+        let (k, d) = (self.stiffness, self.smoothing);
+        if g >= d {
+            0.0
+        } else if g >= 0.0 {
+            -k * (d - g).powi(2) / (2.0 * d)
+        } else {
+            k * (g - 0.5 * d)
+        }
+    }
+
+    /// The contact pressure at gap `g`, `-psi'(g)` (Pa).
+    pub fn pressure(&self, g: f64) -> f64 {
+        -self.force_density(g)
+    }
+
+    /// The active slave nodes at current positions `pos(node)`: those
+    /// within `-reach < g < delta`.
     pub fn active(&self, pos: &dyn Fn(usize) -> [f64; 2]) -> Vec<ContactPoint> {
         let segments: Vec<[[f64; 2]; 3]> = self.master.iter().map(|s| s.map(pos)).collect();
         let mut out = Vec::new();
@@ -155,7 +203,7 @@ impl SurfaceContact {
             }
             let p = pos(s);
             if let Some((k, xi, g)) = self.project(&segments, p) {
-                if g < 0.0 && g > -self.reach {
+                if g < self.smoothing && g > -self.reach {
                     let m = self.master[k];
                     out.push(ContactPoint {
                         nodes: [s, m[0], m[1], m[2]],
@@ -209,18 +257,17 @@ impl SurfaceContact {
         (g, dg)
     }
 
-    /// Penalty energy, gradient `k A g dg` and Hessian (central
+    /// Penalty energy, gradient `A psi'(g) dg` and Hessian (central
     /// differences of the gradient, symmetrised) of one active point of
     /// weight `a` (module doc).
     pub fn point_terms(&self, coords: &[f64; 8], a: f64) -> (f64, [f64; 8], [[f64; 8]; 8]) {
         let force = |c: &[f64; 8]| {
             let (g, dg) = self.gap_gradient(c);
-            let g = g.min(0.0);
-            dg.map(|d| self.stiffness * a * g * d)
+            let f = self.force_density(g);
+            dg.map(|d| a * f * d)
         };
         let (g, _) = self.gap_gradient(coords);
-        let g = g.min(0.0);
-        let energy = 0.5 * self.stiffness * a * g * g;
+        let energy = a * self.energy_density(g);
         let grad = force(coords);
         let scale = coords
             .iter()
@@ -263,6 +310,7 @@ mod tests {
             side: 1.0,
             stiffness: 1e3,
             reach: 1.0,
+            smoothing: 0.0,
         }
     }
 
@@ -292,6 +340,95 @@ mod tests {
         let mut above = k;
         above[1] = 0.5;
         assert!(c.gap_gradient(&above).0 > 0.0);
+    }
+
+    #[test]
+    fn smoothed_law_is_c2_and_its_derivatives_match_finite_differences() {
+        let mut c = pair();
+        c.smoothing = 0.02;
+        let d = c.smoothing;
+        // C2 at the joints 0 and delta: the central differences across each
+        // joint agree with psi' and psi'' there to the third-derivative
+        // remainder (|psi'''| <= k / delta), which a jump in psi, psi' or
+        // psi'' would exceed by orders of magnitude
+        let k3 = c.stiffness / d;
+        for (g0, psi2) in [(0.0, c.stiffness), (d, 0.0)] {
+            for e in [1e-5, 1e-4] {
+                let (m, p) = (g0 - e, g0 + e);
+                let de = c.energy_density(p) - c.energy_density(m) - 2.0 * e * c.force_density(g0);
+                assert!(de.abs() <= k3 * e.powi(3), "psi at {g0}: {de}");
+                let df = c.force_density(p) - c.force_density(m) - 2.0 * e * psi2;
+                assert!(df.abs() <= k3 * e * e, "psi' at {g0}: {df}");
+            }
+        }
+        let h = 1e-7;
+        for g in [-0.03, -0.001, 0.001, 0.01, 0.019, 0.03] {
+            let fd = (c.energy_density(g + h) - c.energy_density(g - h)) / (2.0 * h);
+            assert!(
+                (fd - c.force_density(g)).abs() < 1e-6 * c.stiffness * d,
+                "psi' at {g}"
+            );
+            let fd2 = (c.force_density(g + h) - c.force_density(g - h)) / (2.0 * h);
+            let exact = if g >= d {
+                0.0
+            } else if g >= 0.0 {
+                c.stiffness * (d - g) / d
+            } else {
+                c.stiffness
+            };
+            assert!(
+                (fd2 - exact).abs() < 1e-6 * c.stiffness,
+                "psi'' at {g}: {fd2} vs {exact}"
+            );
+        }
+        // no force beyond the standoff; the plain law's pressure is k (-g)
+        assert_eq!(c.pressure(d), 0.0);
+        c.smoothing = 0.0;
+        assert!((c.pressure(-0.01) - 10.0).abs() < 1e-12);
+        assert_eq!(c.pressure(1e-12), 0.0);
+    }
+
+    #[test]
+    fn smoothed_point_terms_match_finite_differences() {
+        let mut c = pair();
+        let mut k = coords();
+        let (g, _) = c.gap_gradient(&k);
+        // the point behind the master (g < 0) and, raised, within the standoff
+        c.smoothing = 4.0 * g.abs();
+        check_point_terms(&c, k);
+        k[1] += 2.0 * g.abs();
+        let (g2, _) = c.gap_gradient(&k);
+        assert!(g2 > 0.0 && g2 < c.smoothing, "{g2}");
+        check_point_terms(&c, k);
+    }
+
+    fn check_point_terms(c: &SurfaceContact, k: [f64; 8]) {
+        let a = 0.7;
+        let (_, grad, hess) = c.point_terms(&k, a);
+        assert!(grad.iter().any(|g| g.abs() > 0.0));
+        let h = 1e-6;
+        for j in 0..8 {
+            let mut kp = k;
+            let mut km = k;
+            kp[j] += h;
+            km[j] -= h;
+            let (ep, gp, _) = c.point_terms(&kp, a);
+            let (em, gm, _) = c.point_terms(&km, a);
+            let fd = (ep - em) / (2.0 * h);
+            assert!(
+                (fd - grad[j]).abs() < 1e-6 * grad[j].abs().max(1e-3),
+                "grad {j}: {fd} vs {}",
+                grad[j]
+            );
+            for i in 0..8 {
+                let fd = (gp[i] - gm[i]) / (2.0 * h);
+                assert!(
+                    (fd - hess[i][j]).abs() < 1e-4 * hess[i][j].abs().max(1.0),
+                    "hess {i},{j}: {fd} vs {}",
+                    hess[i][j]
+                );
+            }
+        }
     }
 
     #[test]

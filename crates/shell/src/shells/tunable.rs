@@ -36,8 +36,15 @@
 //! * **Contact.** The surfaces facing each other across a cavity (the
 //!   double shell's and the cap's) may touch: frictionless contact by a
 //!   node-to-segment penalty ([`crate::contact`], both surfaces' nodes
-//!   kept out of the other, stiffness [`CONTACT_STIFFNESS`]). The overlap
-//!   the penalty allows is reported ([`TunableShell::penetration`]).
+//!   kept out of the other, stiffness [`CONTACT_STIFFNESS`], the law
+//!   smoothed over a standoff [`CONTACT_SMOOTHING`] so that Newton does
+//!   not chatter at touch-down). The overlap the penalty allows is
+//!   reported ([`TunableShell::penetration`]).
+//! * **Element.** The double shell and the caps carry the dilatation
+//!   penalty of [`DoubleShellParams::dilatation_penalty`] (default
+//!   `kappa = 10 mu`, docs/fe.md "Spurious modes in compression"); with the
+//!   plain element the empty stack's inverted half stalled on the spurious
+//!   modes of the double shell's compressed pole.
 
 use serde::{Deserialize, Serialize};
 
@@ -64,6 +71,21 @@ pub const DEFAULT_DOUBLE_SHEAR_MODULUS: f64 = 288e3;
 /// of `mu_cap / T_cap`: a contact pressure of 1 kPa lets the surfaces
 /// overlap by 1.2e-8 m on the default stack.
 pub const CONTACT_STIFFNESS: f64 = 1e3;
+
+/// Standoff over which the contact law is smoothed
+/// ([`crate::contact::SurfaceContact::smoothing`]), in units of `T_cap`:
+/// 0.1 um on the default stack, where contact pressures up to
+/// `k delta / 2 = 4.2 kPa` are carried at a positive gap. With the plain
+/// law (`delta = 0`) and the double shell's dilatation penalty, Newton
+/// chattered on the nodes entering and leaving the contact and the water
+/// injection stalled at 4.5 ml (`tunable_inject` example, 473 s); with
+/// `1e-4` or `1e-3` it reaches 20 ml in 40 / 36 s, the energies of the two
+/// agreeing to 8e-5 mJ of 147 mJ.
+pub const CONTACT_SMOOTHING: f64 = 1e-4;
+
+fn contact_smoothing(t_cap: f64) -> f64 {
+    CONTACT_SMOOTHING * t_cap
+}
 
 /// The surfaces facing each other across each cavity: `(double shell's
 /// surface, cap's inner surface, side of the cap's curve that the double
@@ -126,12 +148,9 @@ pub struct TunableShellParams {
 impl Default for TunableShellParams {
     fn default() -> Self {
         Self {
-            // the plain mixed element (no dilatation penalty): with it the
-            // water injection stalls on contact chatter (Newton's residual
-            // floor 1e-9 near 2 ml at kappa = 3 mu, 4.5 ml at 10 mu)
+            // the double shell with its dilatation penalty (kappa = 10 mu)
             double: DoubleShellParams {
                 shear_modulus: DEFAULT_DOUBLE_SHEAR_MODULUS,
-                dilatation_penalty: 0.0,
                 ..DoubleShellParams::default()
             },
             cap: ShellProfile {
@@ -167,16 +186,17 @@ pub struct Penetration {
 
 /// `problem` with frictionless contact of penalty `k` across each cavity,
 /// both surfaces' nodes kept out of the other (two passes), for overlaps
-/// up to `reach`.
+/// up to `reach`, the law smoothed over the standoff `delta`.
 fn with_contacts(
     mut problem: Problem<NeoHookean>,
     k: f64,
     reach: f64,
+    delta: f64,
 ) -> Result<Problem<NeoHookean>, ShellError> {
     for (body, cap, side) in CONTACT_PAIRS {
         problem = problem
-            .with_surface_contact(body, cap, side, k, reach)?
-            .with_surface_contact(cap, body, -side, k, reach)?;
+            .with_surface_contact(body, cap, side, k, reach, delta)?
+            .with_surface_contact(cap, body, -side, k, reach, delta)?;
     }
     Ok(problem)
 }
@@ -438,6 +458,7 @@ impl TunableShell {
             problem.with_sealed_cavity(c1)?.with_sealed_cavity(c2)?,
             CONTACT_STIFFNESS * params.cap_shear_modulus / t_s,
             t_s,
+            contact_smoothing(t_s),
         )?;
         Ok(Self {
             params,
@@ -533,11 +554,7 @@ impl TunableShell {
         self.problem
             .surface_contacts()
             .iter()
-            .flat_map(|c| {
-                c.active(&pos)
-                    .into_iter()
-                    .map(move |pt| -c.stiffness * pt.gap)
-            })
+            .flat_map(|c| c.active(&pos).into_iter().map(move |pt| c.pressure(pt.gap)))
             .fold(0.0, f64::max)
     }
 
@@ -624,7 +641,7 @@ impl TunableShell {
         let t_s = self.params.cap.thickness;
         let k = CONTACT_STIFFNESS * self.params.cap_shear_modulus / t_s;
         for factor in [1e-4, 1e-3, 1e-2, 1e-1, 1.0] {
-            let p = with_contacts(free.clone(), factor * k, t_s)?;
+            let p = with_contacts(free.clone(), factor * k, t_s, contact_smoothing(t_s))?;
             let (s, _, info) =
                 newton(&p, &state, 0.0, &params).map_err(|e| ShellError::NoConvergence {
                     step: 0,

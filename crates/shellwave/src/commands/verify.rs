@@ -25,8 +25,9 @@ pub struct VerifyArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// also regenerate every FE built-in landscape from the command recorded
-    /// in it and compare with the stored table (about a minute each), and
-    /// re-solve the array double shell's barrier on finer meshes
+    /// in it and compare with the stored table (about a minute each),
+    /// re-solve the array double shell's barrier on finer meshes, and check
+    /// the empty tunable stack's mirror symmetry
     #[arg(long)]
     pub builtins: bool,
 }
@@ -204,6 +205,124 @@ fn refinement_cases() -> Vec<VerificationCase> {
     run().unwrap_or_else(|e| vec![case("re-solve".into(), f64::NAN, format!("{e:#}"))])
 }
 
+/// Largest asymmetry of the empty tunable stack, relative to its barrier:
+/// its two minima, and its two lowest saddles (issue 6).
+pub const TUNABLE_SYMMETRY_TOLERANCE: f64 = 1e-6;
+
+/// The empty tunable stack (no water; mirror-symmetric) on coarse meshes
+/// (16 x 2 per half of the double shell, 16 x 2 caps), analysed with its
+/// minimum energy path: the minima and the saddles come in mirror pairs of
+/// equal energy, and the path reaches both minima (both halves of it).
+pub fn tunable_symmetry_cases() -> Vec<VerificationCase> {
+    use shell::analysis::{analyse_tunable, AnalysisParams, StationaryKind};
+    use shell::shells::{TunableShell, TunableShellParams};
+    use shell::verification::Bound;
+    let name = "empty tunable stack (16x2, caps 16x2)";
+    let case = |quantity: &str, value: f64, tolerance: f64, detail: String| VerificationCase {
+        name: name.into(),
+        quantity: quantity.into(),
+        value,
+        tolerance,
+        bound: Bound::AtMost,
+        passed: value.abs() <= tolerance,
+        rate: None,
+        detail,
+    };
+    let run = || -> Result<Vec<VerificationCase>> {
+        let mut p = TunableShellParams::default();
+        p.double.mesh.n_along = 16;
+        p.double.mesh.n_through = 2;
+        p.cap_mesh.n_along = 16;
+        let mut t = TunableShell::new(p)?;
+        let a = analyse_tunable(
+            &mut t,
+            &AnalysisParams {
+                classify_path: false,
+                ..AnalysisParams::default()
+            },
+            &shell::NoObserver,
+        )?
+        .analysis;
+        let Some(ub) = a.energy_barrier_j else {
+            bail!("no barrier found");
+        };
+        let energies = |kind: StationaryKind| -> Vec<(f64, f64)> {
+            let mut v: Vec<(f64, f64)> = a
+                .stationary
+                .iter()
+                .filter(|s| s.kind == kind)
+                .map(|s| (s.energy_j, s.u_pole_m))
+                .collect();
+            v.sort_by(|x, y| x.0.total_cmp(&y.0));
+            v
+        };
+        let minima = energies(StationaryKind::Minimum);
+        let saddles = energies(StationaryKind::Saddle);
+        let (Some(m), Some(s)) = (minima.get(..2), saddles.get(..2)) else {
+            bail!(
+                "expected two minima and two saddles, found {} and {}",
+                minima.len(),
+                saddles.len()
+            );
+        };
+        // the inverted state's pole travel; the path must cover [0, u_inv]
+        let u_inv = m[0].1.abs().max(m[1].1.abs());
+        let (lo, hi) = a
+            .mep
+            .iter()
+            .map(|r| r.u_pole_m.abs())
+            .fold((f64::INFINITY, 0.0_f64), |(l, h), u| (l.min(u), h.max(u)));
+        let gap = if a.mep.is_empty() {
+            1.0
+        } else {
+            (lo.max(u_inv - hi)).max(0.0) / u_inv
+        };
+        Ok(vec![
+            case(
+                "|U(min 1) - U(min 2)| / U_b",
+                (m[0].0 - m[1].0).abs() / ub,
+                TUNABLE_SYMMETRY_TOLERANCE,
+                format!(
+                    "minima {:.6} and {:.6} mJ at poles {:.4} and {:.4} mm",
+                    m[0].0 * 1e3,
+                    m[1].0 * 1e3,
+                    m[0].1 * 1e3,
+                    m[1].1 * 1e3
+                ),
+            ),
+            case(
+                "|U(saddle 1) - U(saddle 2)| / U_b",
+                (s[0].0 - s[1].0).abs() / ub,
+                TUNABLE_SYMMETRY_TOLERANCE,
+                format!(
+                    "saddles {:.6} and {:.6} mJ at poles {:.4} and {:.4} mm (sum {:.4} mm, \
+                     mirror images when it is the inverted pole {:.4} mm); U_b {:.4} mJ",
+                    s[0].0 * 1e3,
+                    s[1].0 * 1e3,
+                    s[0].1 * 1e3,
+                    s[1].1 * 1e3,
+                    (s[0].1 + s[1].1) * 1e3,
+                    -u_inv * 1e3,
+                    ub * 1e3
+                ),
+            ),
+            case(
+                "minimum energy path: travel missing / u_inv",
+                gap,
+                0.01,
+                format!(
+                    "{} points, |u_pole| from {:.4} to {:.4} mm of {:.4} mm",
+                    a.mep.len(),
+                    lo * 1e3,
+                    hi * 1e3,
+                    u_inv * 1e3
+                ),
+            ),
+        ])
+    };
+    run().unwrap_or_else(|e| vec![case("analysis", f64::NAN, 0.0, format!("{e:#}"))])
+}
+
 fn fmt_value(v: f64) -> String {
     if v.is_nan() {
         "-".into()
@@ -319,8 +438,11 @@ pub fn run(args: VerifyArgs) -> Result<()> {
     let mut report = run_report(args.quick);
     if args.builtins {
         let t0 = std::time::Instant::now();
-        let (mut cases, refined) = rayon::join(builtin_cases, refinement_cases);
+        let (mut cases, (refined, tunable)) = rayon::join(builtin_cases, || {
+            rayon::join(refinement_cases, tunable_symmetry_cases)
+        });
         cases.extend(refined);
+        cases.extend(tunable);
         report.wall_s += t0.elapsed().as_secs_f64();
         report.passed &= cases.iter().all(|c| c.passed);
         report.cases.extend(cases);

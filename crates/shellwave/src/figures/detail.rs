@@ -88,6 +88,12 @@ impl Detail {
         self.pick(super::KINK_RATES.to_vec(), vec![12.0, 40.0, 135.0])
     }
 
+    /// Drive rates of figure 11's FE panel, 1/s: fast enough to launch
+    /// pulses above E_min on the FE tables.
+    pub fn fe_kink_rates(self) -> Vec<f64> {
+        self.pick(super::FE_KINK_RATES.to_vec(), vec![800.0, 3200.0])
+    }
+
     /// Drive rates of figure 13, 1/s.
     pub fn nstop_rates(self) -> Vec<f64> {
         self.pick(super::NSTOP_RATES.to_vec(), vec![18.0, 40.0, 90.0])

@@ -69,7 +69,7 @@ pub const FIGURES: &[(&str, &str)] = &[
     ),
     (
         "fig11",
-        "kink speed and width versus E_in: discrete (N = 500, beta = 0) against the continuum, three geometries and three tube lengths",
+        "kink speed and width versus E_in: discrete (N = 500, beta = 0) against the continuum, three geometries and three tube lengths (analytic stand-ins), and the three FE tables",
     ),
     (
         "fig12",
@@ -89,16 +89,20 @@ pub const FIGURES: &[(&str, &str)] = &[
 pub const UNAVAILABLE: &[(&str, &str)] = &[];
 
 /// What the FE tables give in the kink studies (measured with
-/// `cargo run --release -p shellwave --example kink_compare -- 0
-/// builtin:paper-double`), said in the captions of fig11 and fig13, which
+/// `RATES=8,135,400,3200 cargo run --release -p shellwave --example
+/// kink_compare -- 0 builtin:paper-double`, and the other two tables; drawn
+/// in fig11's FE panel), said in the captions of fig11 and fig13, which
 /// therefore test the theory on the analytic stand-ins.
-const FE_KINKS: &str = "On the FE tables no kink exists to compare: the tanh drive (f = 8 to 135 \
-    1/s) carries E_in = 0.56 to 0.61 E_min on builtin:double-h17.5-t5, 0.58 to 0.68 E_min on \
-    builtin:double-h15-t4 and 0.59 to 0.89 E_min on builtin:double-h12.5-t3, and reaches 1 to 2 \
-    shells.";
+const FE_KINKS: &str = "The FE tables lie outside the continuum's regime (fig11's FE panel): \
+    their kinks are at most 5 shells wide at rest; the drive of this sweep (f = 8 to 135 1/s) \
+    carries only E_in = 0.56 to 0.89 E_min on them and reaches 1 to 2 shells, and drives of 400 \
+    to 3200 1/s launch pulses of up to 2.6 E_min that the lattice stops within 6 shells even at \
+    beta = 0.";
 
 /// Drive rates of the kink sweeps (they set E_in), 1/s.
 pub const KINK_RATES: [f64; 8] = [8.0, 12.0, 18.0, 27.0, 40.0, 60.0, 90.0, 135.0];
+/// Drive rates of figure 11's FE panel, 1/s.
+pub const FE_KINK_RATES: [f64; 5] = [400.0, 800.0, 1600.0, 2400.0, 3200.0];
 /// Drive rates of the N_stop sweep, 1/s.
 pub const NSTOP_RATES: [f64; 12] = [
     14.0, 18.0, 22.0, 27.0, 33.0, 40.0, 50.0, 60.0, 75.0, 90.0, 110.0, 135.0,
@@ -423,6 +427,7 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                 );
                 made.draw_grid(&figs, 2, None, &out.join(format!("fig11-{name}")))?;
             }
+            fe_kinks(&mut made, out, detail)?;
         }
         "fig12" => {
             let recs = crate::studies::damped_short_array(&[20.0, 43.4, 80.0, 150.0])?;
@@ -552,6 +557,119 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
         }
     }
     Ok(made)
+}
+
+/// Figure 11's third panel: the same kink study on the three FE tables
+/// (L_t = 28 mm, beta = 0), driven hard enough to launch pulses
+/// ([`Detail::fe_kink_rates`]); the caption states how far they travel
+/// and how far their speed lies from the continuum's.
+fn fe_kinks(made: &mut Made, out: &Path, detail: Detail) -> Result<()> {
+    let tables = [
+        ("builtin:double-h12.5-t3", "FE H,T = 12.5, 3 mm"),
+        ("builtin:double-h15-t4", "FE H,T = 15, 4 mm"),
+        ("builtin:double-h17.5-t5", "FE H,T = 17.5, 5 mm"),
+    ];
+    let lt = 0.028;
+    let points: Vec<KinkSpec> = tables
+        .iter()
+        .flat_map(|(spec, _)| {
+            detail.fe_kink_rates().into_iter().map(move |f| KinkSpec {
+                landscape: spec.to_string(),
+                lt,
+                f,
+                beta: 0.0,
+                n: detail.kink_shells(),
+            })
+        })
+        .collect();
+    let recs = kink_sweep(
+        &points,
+        &out.join("records").join("fig11-fe.csv"),
+        "fig11 FE kinks",
+    )?;
+    let mut groups = Vec::new();
+    let mut notes = Vec::new();
+    for (spec, label) in tables {
+        let pts: Vec<_> = recs
+            .iter()
+            .filter(|r| r.landscape == spec)
+            .cloned()
+            .collect();
+        let model = model_for(spec, lt)?;
+        // the exact-gas kink needs a linear dV for the paper coupling: the
+        // FE tables have none, so only the fitted continuum is drawn
+        let gas = theory::ExactGasCurve::default();
+        let launched: Vec<_> = pts
+            .iter()
+            .filter(|r| r.E_in_J > r.E_min_J && r.c_discrete.is_some())
+            .collect();
+        let reached = pts.iter().map(|r| r.reached).max().unwrap_or(0);
+        let e_max = pts.iter().map(|r| r.E_in_J / r.E_min_J).fold(0.0, f64::max);
+        let devs: Vec<f64> = launched
+            .iter()
+            .filter_map(|r| r.c_discrete.zip(r.c_theory))
+            .map(|(d, t)| 100.0 * (d / t - 1.0))
+            .collect();
+        let w_th: Vec<f64> = launched.iter().filter_map(|r| r.w_theory).collect();
+        let span = |v: &[f64], digits: usize| {
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if v.is_empty() {
+                "-".to_string()
+            } else if (hi - lo).abs() < 1e-12 {
+                format!("{lo:.digits$}")
+            } else {
+                format!("{lo:.digits$} to {hi:.digits$}")
+            }
+        };
+        let speeds = if devs.is_empty() {
+            "no speed to compare".to_string()
+        } else {
+            format!(
+                "speed {} % from the continuum (its width {} shells)",
+                span(&devs, 0),
+                span(&w_th, 1)
+            )
+        };
+        notes.push(format!(
+            "{spec}: w0 = {:.1} shells, E_in up to {e_max:.2} E_min, {} of {} drives launch a pulse \
+             above E_min, every pulse stops within {reached} shells; {speeds}",
+            model.width_at_rest(),
+            launched.len(),
+            pts.len(),
+        ));
+        made.number(
+            &format!("fe_{}_reached_max", spec.trim_start_matches("builtin:")),
+            reached as f64,
+        );
+        groups.push((label.to_string(), pts, model, gas));
+    }
+    let fig = theory::kink_versus_energy(
+        &groups,
+        false,
+        &format!(
+            "Kink speed on the FE tables (N = {}, beta = 0, L_t = 28 mm, f = {} 1/s)",
+            detail.kink_shells(),
+            detail
+                .fe_kink_rates()
+                .iter()
+                .map(|f| format!("{f:.0}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    )
+    // room above the curves for the legend (the markers lie low)
+    .y_range(0.0, 500.0)
+    .legend(plot::Legend::UpperLeft)
+    .caption(format!(
+        "Outside the continuum's regime: with the paper coupling the FE landscapes give kinks at \
+         most 5 shells wide at rest (w0 below) and narrower in motion, and the lattice pins them. \
+         The tanh drive of the other panels (f <= 135 1/s) launches no pulse above E_min on them; \
+         these drives are 3 to 25 times faster. {}.",
+        notes.join("; ")
+    ));
+    made.draw(&fig, &out.join("fig11-fe"))?;
+    Ok(())
 }
 
 /// " (analytic stand-in landscape)" when the run used one.

@@ -156,7 +156,7 @@ pub fn kink_versus_energy(
             .collect();
         // the speed only: its slope width is not the tanh-fit width the
         // markers are
-        if !width {
+        if !width && !gas.c.is_empty() {
             fig.push(
                 Series::line(
                     format!("{label} exact gas"),

@@ -43,20 +43,15 @@ pub fn fig7_params(detail: Detail, prefill2: f64) -> TunableShellParams {
 
 /// The record file of one analysis (keyed on the pre-fill and both meshes).
 pub fn record_file(records: &Path, p: &TunableShellParams) -> PathBuf {
+    // the element and the contact law are part of the name (the records
+    // of the plain element and the unsmoothed contact carried neither)
     records.join(format!(
-        "tunable_fill{:.0}ul_mesh{}_cap{}{}.json",
+        "tunable_fill{:.0}ul_mesh{}_cap{}_{}_c{}.json",
         p.prefill[1] * 1e9,
         p.double.mesh.tag(),
         p.cap_mesh.tag(),
-        // the plain element keeps the records' old names
-        if p.double.dilatation_penalty > 0.0 {
-            format!(
-                "_{}",
-                shell::formulation_tag_for(p.double.dilatation_penalty)
-            )
-        } else {
-            String::new()
-        }
+        shell::formulation_tag_for(p.double.dilatation_penalty),
+        shell::shells::tunable::CONTACT_SMOOTHING
     ))
 }
 
