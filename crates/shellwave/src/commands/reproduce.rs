@@ -67,27 +67,27 @@ const SEEDS: &[(&str, &str, &str, &str)] = &[
     ),
     (
         "fig7",
-        "tunable_fill0ul_mesh32x4g0r0.2_cap32x2g0r0.2.json",
+        "tunable_fill0ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json",
         include_str!(
-            "../../../../data/fe/tunable/tunable_fill0ul_mesh32x4g0r0.2_cap32x2g0r0.2.json"
+            "../../../../data/fe/tunable/tunable_fill0ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json"
         ),
-        "data/fe/tunable/tunable_fill0ul_mesh32x4g0r0.2_cap32x2g0r0.2.json",
+        "data/fe/tunable/tunable_fill0ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json",
     ),
     (
         "fig7",
-        "tunable_fill10000ul_mesh32x4g0r0.2_cap32x2g0r0.2.json",
+        "tunable_fill10000ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json",
         include_str!(
-            "../../../../data/fe/tunable/tunable_fill10000ul_mesh32x4g0r0.2_cap32x2g0r0.2.json"
+            "../../../../data/fe/tunable/tunable_fill10000ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json"
         ),
-        "data/fe/tunable/tunable_fill10000ul_mesh32x4g0r0.2_cap32x2g0r0.2.json",
+        "data/fe/tunable/tunable_fill10000ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json",
     ),
     (
         "fig7",
-        "tunable_fill20000ul_mesh32x4g0r0.2_cap32x2g0r0.2.json",
+        "tunable_fill20000ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json",
         include_str!(
-            "../../../../data/fe/tunable/tunable_fill20000ul_mesh32x4g0r0.2_cap32x2g0r0.2.json"
+            "../../../../data/fe/tunable/tunable_fill20000ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json"
         ),
-        "data/fe/tunable/tunable_fill20000ul_mesh32x4g0r0.2_cap32x2g0r0.2.json",
+        "data/fe/tunable/tunable_fill20000ul_mesh32x4g0r0.2_cap32x2g0r0.2_k10_c0.0001.json",
     ),
 ];
 
@@ -530,6 +530,28 @@ mod tests {
         assert!(h.contains("2.170000e-2"));
         assert!(h.contains("Not drawn:</b> not built"));
         assert_eq!(h.matches("<section").count(), 2);
+    }
+
+    /// The shipped fig7 records are the ones figure 7 looks for: a name
+    /// out of step (a new element or contact tag) would make `reproduce`
+    /// recompute them (13 minutes) instead of reading them.
+    #[test]
+    fn the_fig7_seeds_carry_the_record_names_figure_7_reads() {
+        use crate::figures::tunable::{fig7_params, record_file, FIG7_PREFILLS};
+        let seeds: Vec<&str> = SEEDS
+            .iter()
+            .filter(|s| s.0 == "fig7")
+            .map(|s| s.1)
+            .collect();
+        assert_eq!(seeds.len(), FIG7_PREFILLS.len());
+        for w in FIG7_PREFILLS {
+            let file = record_file(Path::new(""), &fig7_params(Detail::Full, w));
+            let name = file.to_string_lossy().to_string();
+            assert!(
+                seeds.contains(&name.as_str()),
+                "{name} is not seeded: {seeds:?}"
+            );
+        }
     }
 
     #[test]

@@ -9,7 +9,7 @@
 //! and 16 x 2 caps, and no minimum energy path (the landscape panel then
 //! shows the pressure-loaded path).
 //!
-//! Records: `DIR/records/tunable_fill<ul>ul_mesh<..>_cap<..>.json` (one
+//! Records: `DIR/records/tunable_fill<ul>ul_mesh<..>_cap<..>_k<kappa>_c<delta>.json` (one
 //! [`TunableShellAnalysis`] each, reused when present; `shellwave
 //! reproduce` seeds the full ones from `data/fe/tunable/`).
 
