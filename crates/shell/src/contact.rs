@@ -433,32 +433,8 @@ mod tests {
 
     #[test]
     fn gradient_and_hessian_match_finite_differences() {
-        let c = pair();
-        let k = coords();
-        let a = 0.7;
-        let (_, grad, hess) = c.point_terms(&k, a);
-        let h = 1e-6;
-        for j in 0..8 {
-            let mut kp = k;
-            let mut km = k;
-            kp[j] += h;
-            km[j] -= h;
-            let (ep, gp, _) = c.point_terms(&kp, a);
-            let (em, gm, _) = c.point_terms(&km, a);
-            let fd = (ep - em) / (2.0 * h);
-            assert!(
-                (fd - grad[j]).abs() < 1e-6 * grad[j].abs().max(1e-3),
-                "grad {j}: {fd} vs {}",
-                grad[j]
-            );
-            for i in 0..8 {
-                let fd = (gp[i] - gm[i]) / (2.0 * h);
-                assert!(
-                    (fd - hess[i][j]).abs() < 1e-4 * hess[i][j].abs().max(1.0),
-                    "hess {i},{j}"
-                );
-            }
-        }
+        // the plain law (no standoff), the point behind the master
+        check_point_terms(&pair(), coords());
     }
 
     #[test]
