@@ -4,10 +4,11 @@
 //!
 //! The stack is [`TunableShellParams::default`] (the array's double shell
 //! in the stiffer rubber between two caps, docs/fe.md "Tunable shells");
-//! quick detail is a smoke run: the empty stack only (the pre-filled ones
-//! fail to inject their water on coarse meshes), 16 x 2 per half for `D`
-//! and 16 x 2 caps, and no minimum energy path (the landscape panel then
-//! shows the pressure-loaded path).
+//! quick detail is a smoke run: the three pre-fills on 16 x 2 per half for
+//! `D` and 16 x 2 caps (the filled stacks take 28 and 33 s there; before
+//! the contact law was smoothed at touch-down their water injection
+//! stalled on these meshes), and no minimum energy path (the landscape
+//! panel then shows the pressure-loaded path).
 //!
 //! Records: `DIR/records/tunable_fill<ul>ul_mesh<..>_cap<..>_k<kappa>_c<delta>.json` (one
 //! [`TunableShellAnalysis`] each, reused when present; `shellwave
@@ -95,10 +96,7 @@ fn mj(x: Option<f64>) -> String {
 /// Item 7 (module doc).
 pub fn fig7(out: &Path, detail: Detail) -> Result<Made> {
     let records = out.join("records");
-    let prefills: Vec<f64> = match detail {
-        Detail::Full => FIG7_PREFILLS.to_vec(),
-        Detail::Quick => vec![FIG7_PREFILLS[0]],
-    };
+    let prefills: Vec<f64> = FIG7_PREFILLS.to_vec();
     let results: Vec<(f64, Result<TunableShellAnalysis>)> = prefills
         .par_iter()
         .map(|&w| (w, analysis_for(&records, fig7_params(detail, w), detail)))
@@ -216,7 +214,7 @@ pub fn fig7(out: &Path, detail: Detail) -> Result<Made> {
         2,
         Some(match detail {
             Detail::Full => "Tunable shell at pre-fills of 0, 10 and 20 ml",
-            Detail::Quick => "Tunable shell, empty (quick)",
+            Detail::Quick => "Tunable shell at pre-fills of 0, 10 and 20 ml (quick)",
         }),
         &out.join("fig7-tunable"),
     )?;
