@@ -259,31 +259,26 @@ pub fn support_tag(support: RimSupport) -> &'static str {
 /// The key of a point: its geometry and every setting that changes the result.
 pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
     let support = support_tag(s.support);
-    match s.kind {
-        MapKind::Single => format!(
-            "single|H={}|T={}|R={}|S={}|mu={}|mesh={}x{}|{support}|{}",
-            p.h,
-            p.t,
-            s.radius_m,
-            s.rim_m,
-            s.shear_modulus_pa,
-            s.mesh.n_along,
-            s.mesh.n_through,
-            shell::formulation_tag()
+    let m = &s.mesh;
+    // the double map's keys carry the mesh grading too (their text is part
+    // of the shipped seeds: keep it)
+    let (kind, thickness, mesh) = match s.kind {
+        MapKind::Single => ("single", "T", format!("{}x{}", m.n_along, m.n_through)),
+        MapKind::Double => (
+            "double",
+            "T_total",
+            format!("{}x{}x{}", m.n_along, m.n_through, m.grading),
         ),
-        MapKind::Double => format!(
-            "double|H={}|T_total={}|R={}|S={}|mu={}|mesh={}x{}x{}|{support}|{}",
-            p.h,
-            p.t,
-            s.radius_m,
-            s.rim_m,
-            s.shear_modulus_pa,
-            s.mesh.n_along,
-            s.mesh.n_through,
-            s.mesh.grading,
-            shell::formulation_tag()
-        ),
-    }
+    };
+    format!(
+        "{kind}|H={}|{thickness}={}|R={}|S={}|mu={}|mesh={mesh}|{support}|{}",
+        p.h,
+        p.t,
+        s.radius_m,
+        s.rim_m,
+        s.shear_modulus_pa,
+        shell::formulation_tag()
+    )
 }
 
 /// A finite value, or none.
@@ -768,4 +763,38 @@ pub fn run_records(args: MapArgs) -> Result<Vec<MapRecord>> {
         }
     }
     Ok(records)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The keys are part of the shipped map seeds (`data/fe/map-*/map.csv`,
+    /// figure records): their text must not change.
+    #[test]
+    fn point_keys_keep_the_text_of_the_shipped_seeds() {
+        let mut s = MapSettings {
+            kind: MapKind::Double,
+            radius_m: 0.0254,
+            rim_m: 0.02,
+            shear_modulus_pa: 83000.0,
+            mesh: ShellMeshParams {
+                n_along: 32,
+                n_through: 4,
+                grading: 0.0,
+                ..ShellMeshParams::default()
+            },
+            support: RimSupport::ClampedRim,
+        };
+        let p = MapPoint { h: 0.01, t: 0.002 };
+        assert_eq!(
+            point_key(&p, &s),
+            "double|H=0.01|T_total=0.002|R=0.0254|S=0.02|mu=83000|mesh=32x4x0|clamped_rim|k10"
+        );
+        s.kind = MapKind::Single;
+        assert_eq!(
+            point_key(&p, &s),
+            "single|H=0.01|T=0.002|R=0.0254|S=0.02|mu=83000|mesh=32x4|clamped_rim|k10"
+        );
+    }
 }

@@ -96,8 +96,7 @@ fn mj(x: Option<f64>) -> String {
 /// Item 7 (module doc).
 pub fn fig7(out: &Path, detail: Detail) -> Result<Made> {
     let records = out.join("records");
-    let prefills: Vec<f64> = FIG7_PREFILLS.to_vec();
-    let results: Vec<(f64, Result<TunableShellAnalysis>)> = prefills
+    let results: Vec<(f64, Result<TunableShellAnalysis>)> = FIG7_PREFILLS
         .par_iter()
         .map(|&w| (w, analysis_for(&records, fig7_params(detail, w), detail)))
         .collect();
