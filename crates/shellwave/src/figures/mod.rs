@@ -599,10 +599,8 @@ fn fe_kinks(made: &mut Made, out: &Path, detail: Detail) -> Result<()> {
         // the exact-gas kink needs a linear dV for the paper coupling: the
         // FE tables have none, so only the fitted continuum is drawn
         let gas = theory::ExactGasCurve::default();
-        let launched: Vec<_> = pts
-            .iter()
-            .filter(|r| r.E_in_J > r.E_min_J && r.c_discrete.is_some())
-            .collect();
+        let above: Vec<_> = pts.iter().filter(|r| r.E_in_J > r.E_min_J).collect();
+        let launched: Vec<_> = above.iter().filter(|r| r.c_discrete.is_some()).collect();
         let reached = pts.iter().map(|r| r.reached).max().unwrap_or(0);
         let e_max = pts.iter().map(|r| r.E_in_J / r.E_min_J).fold(0.0, f64::max);
         let devs: Vec<f64> = launched
@@ -633,10 +631,12 @@ fn fe_kinks(made: &mut Made, out: &Path, detail: Detail) -> Result<()> {
         };
         notes.push(format!(
             "{spec}: w0 = {:.1} shells, E_in up to {e_max:.2} E_min, {} of {} drives launch a pulse \
-             above E_min, every pulse stops within {reached} shells; {speeds}",
+             above E_min ({} travel far enough for a speed), every pulse stops within {reached} \
+             shells; {speeds}",
             model.width_at_rest(),
-            launched.len(),
+            above.len(),
             pts.len(),
+            launched.len(),
         ));
         made.number(
             &format!("fe_{}_reached_max", spec.trim_start_matches("builtin:")),
