@@ -1,6 +1,9 @@
 //! Arrival times agree with an independent scipy `solve_ivp(method="DOP853")`
 //! solution of the same scenario (`scripts/peer/chain_scipy.py`) to 1e-6 s.
-//! Skipped, saying why, when python3 with scipy is not available.
+//! Needs python3 with scipy and numpy: `#[ignore]`d so that `cargo test`
+//! runs on a machine without them, run by `.ci/run` (which installs them and
+//! fails if it cannot) with `--ignored`, and failing, not skipping, when
+//! they are missing.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use chain::testing::{published, standin_quartic};
@@ -129,10 +132,10 @@ fn compare(name: &str, sc: &Scenario, landscape_arg: &[String]) {
 }
 
 #[test]
+#[ignore = "needs python3 with scipy and numpy (pip install scipy numpy); CI runs it"]
 fn arrival_times_match_scipy_dop853() {
     if let Err(why) = scipy_available() {
-        eprintln!("SKIPPED arrival_times_match_scipy_dop853: {why}");
-        return;
+        panic!("the scipy cross-check cannot run: {why}");
     }
     let quartic = vec![
         "--landscape".to_string(),

@@ -170,12 +170,20 @@ mod tests {
     fn fe_double_shell_is_bistable_and_symmetric() {
         let l = lookup("paper-double", Interpolation::Spline).unwrap();
         assert!(!l.stand_in);
-        // H_d of the FE double shell (14.62 mm on its 32 x 4 mesh)
+        // regression pin of the table's analysis (data/fe/double-h15-t4):
+        // H_d = 14.6240 mm, U_b = 21.869 mJ on its 32 x 4 mesh; the table's
+        // minima, located on its spline, give H_d = 14.6236 mm
         let h = l.half_travel();
-        assert!((h - 0.01458).abs() < 2e-4, "H = {h}");
-        // equal minima (mirror images), a barrier of some tens of mJ
-        assert!(l.energy_difference().abs() < 1e-3 * l.barrier_energy());
-        assert!(l.barrier_energy() > 0.01 && l.barrier_energy() < 0.05);
+        println!("H_d {h:e} m, barrier {:e} J", l.barrier_energy());
+        assert!((h - 14.6236e-3).abs() < 0.0001e-3, "H = {h}");
+        assert!(
+            (l.barrier_energy() / 21.869e-3 - 1.0).abs() < 1e-4,
+            "U_b = {}",
+            l.barrier_energy()
+        );
+        // equal minima (mirror images; 8e-8 of U_b where the spline puts them)
+        println!("minima differ by {:e} J", l.energy_difference());
+        assert!(l.energy_difference().abs() < 1e-6 * l.barrier_energy());
         // the barrier sits between the minima, swept volume grows with u
         let (a, b) = l.stable_states();
         assert!(l.barrier_position() > a && l.barrier_position() < b);

@@ -426,11 +426,22 @@ fn tiny_and_huge_values() {
     for (name, scale) in [("tiny", 1e-9), ("huge", 1e12), ("const", 0.0)] {
         let (x, y) = sine(40);
         let y: Vec<f64> = y.iter().map(|v| 3.0 + v * scale).collect();
-        let fig = Figure::new(name, "x", "y").series(Series::line(name, x, y));
-        render(&fig, &dir.join(name)).unwrap();
+        let title = format!("A sine of amplitude {scale:e} about 3 ({name})");
+        let fig = Figure::new(&title, "x", "y").series(Series::line(name, x, y));
+        let paths = render(&fig, &dir.join(name)).unwrap();
+        let img = check_outputs(&paths, fig.size, &title);
+        assert_title_text(&img);
+        // the series is drawn: dark pixels inside the plotting area
+        assert!(
+            dark_pixels(&img, 100, 100, 700, 450) > 50,
+            "{name}: nothing drawn"
+        );
     }
-    let fig = Figure::new("single point", "x", "y").series(Series::markers("p", [2.0], [3.0]));
-    render(&fig, &dir.join("single")).unwrap();
+    let title = "A single point at (2, 3) with automatic ranges";
+    let fig = Figure::new(title, "x", "y").series(Series::markers("p", [2.0], [3.0]));
+    let paths = render(&fig, &dir.join("single")).unwrap();
+    let img = check_outputs(&paths, fig.size, title);
+    assert_title_text(&img);
 }
 
 #[test]

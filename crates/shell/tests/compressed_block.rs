@@ -75,3 +75,110 @@ fn penalised_element_is_stable_to_the_continuum_threshold() {
     assert!(smallest_eigenvalue(NeoHookean::new(83e3), 0.70) > 0.0);
     assert!(smallest_eigenvalue(NeoHookean::new(83e3), 0.60) < 0.0);
 }
+
+/// Smallest eigenvalue of the block's constrained tangent, for either
+/// compression, on an `nx x ny` mesh of aspect `L/D = 2` (as
+/// `examples/biot_block.rs`); `None` where Newton finds no equilibrium
+/// (only where the tangent is singular: at the threshold itself).
+fn smallest_eigenvalue_of(
+    material: NeoHookean,
+    kind: Compression,
+    nx: usize,
+    ny: usize,
+    lambda: f64,
+) -> Option<f64> {
+    let (mesh, fixed) = compressed_block(kind, nx, ny, 0.01, 0.005, lambda);
+    let problem = Problem::new(mesh, material, &fixed, "top")
+        .unwrap()
+        .with_pressure_control();
+    let (state, _, _) = newton(
+        &problem,
+        &problem.reference_state(),
+        0.0,
+        &NewtonParams::default(),
+    )
+    .ok()?;
+    let a = scaled_dense_tangent(&problem, &state, 0.0).unwrap();
+    let m = shell::element::PRESSURE_DOFS * problem.mesh.elements.len() + 1;
+    Some(restricted_eigen(&a, m).unwrap().0[0])
+}
+
+/// The stretch at which the smallest eigenvalue changes sign, bisected in
+/// `[0.5, 0.95]` (stable at the top, unstable at the bottom) to 1e-4, or
+/// the stretch where Newton meets the singular tangent on the way.
+fn threshold(material: NeoHookean, kind: Compression, nx: usize, ny: usize) -> f64 {
+    let (mut lo, mut hi) = (0.5, 0.95);
+    assert!(smallest_eigenvalue_of(material, kind, nx, ny, hi).unwrap() > 0.0);
+    assert!(smallest_eigenvalue_of(material, kind, nx, ny, lo).unwrap() < 0.0);
+    while hi - lo > 1e-4 {
+        let mid = 0.5 * (lo + hi);
+        match smallest_eigenvalue_of(material, kind, nx, ny, mid) {
+            Some(e) if e > 0.0 => hi = mid,
+            Some(_) => lo = mid,
+            None => return mid,
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The thresholds of docs/fe.md ("Spurious modes in compression"), as
+/// values: the first stretch with a negative eigenvalue for the plain and
+/// the penalised element, equibiaxial and plane strain, against the
+/// continuum's 0.666 and 0.544 (Biot). The plain element's equibiaxial
+/// threshold is the same on every mesh (a mode of the element, not of the
+/// solid); the penalised element's lies within 0.03 of the continuum's.
+#[test]
+fn thresholds_of_the_plain_and_the_penalised_element() {
+    let (plain, penalised) = (NeoHookean::without_penalty(83e3), NeoHookean::new(83e3));
+    let cases = [
+        (
+            "plain, equibiaxial 6x3",
+            plain,
+            Compression::Equibiaxial,
+            6,
+            3,
+            0.8454,
+        ),
+        (
+            "plain, equibiaxial 8x4",
+            plain,
+            Compression::Equibiaxial,
+            8,
+            4,
+            0.8454,
+        ),
+        (
+            "plain, plane strain 8x4",
+            plain,
+            Compression::PlaneStrain,
+            8,
+            4,
+            0.7637,
+        ),
+        (
+            "penalised, equibiaxial 8x4",
+            penalised,
+            Compression::Equibiaxial,
+            8,
+            4,
+            0.6503,
+        ),
+        (
+            "penalised, plane strain 8x4",
+            penalised,
+            Compression::PlaneStrain,
+            8,
+            4,
+            0.5246,
+        ),
+    ];
+    let mut failed = Vec::new();
+    for (name, material, kind, nx, ny, expected) in cases {
+        let t = threshold(material, kind, nx, ny);
+        println!("{name}: first negative eigenvalue at lambda = {t:.4} (pinned {expected})");
+        if (t - expected).abs() > 1e-3 {
+            failed.push(format!("{name}: {t:.4}, expected {expected}"));
+        }
+    }
+    assert!(failed.is_empty(), "{failed:?}");
+}

@@ -6,7 +6,9 @@
 //! (16 x 2); the default-mesh cases are `#[ignore]`d (release: seconds).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use shell::analysis::{find_inverted_state, inverted_state_by_thickness, InvertedSearch};
+use shell::analysis::{
+    find_inverted_state, inverted_state_by_thickness, InvertedSearch, InvertedStateSearch,
+};
 use shell::mesh::shell::ShellMeshParams;
 use shell::profile::ShellProfile;
 use shell::{AnalysisParams, RimSupport, SingleShell, SingleShellParams};
@@ -22,10 +24,6 @@ fn shell(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell 
         ..SingleShellParams::default()
     })
     .unwrap()
-}
-
-fn with_plates(h_mm: f64, t_mm: f64, n_along: usize, n_through: usize) -> SingleShell {
-    with_support(h_mm, t_mm, n_along, n_through, RimSupport::ClampedRimPlates)
 }
 
 fn with_support(
@@ -107,91 +105,63 @@ fn shallow_thick_shell_returns_to_the_natural_state() {
     assert!(r.state.is_none());
 }
 
-/// Default mesh, H = 15 mm: T = 4.2 mm (T/R = 0.165) is found by the
-/// thickness continuation (its fold lies at T = 4.3 mm on this mesh);
-/// H = 12 mm, T = 5 mm folds at T = 3.63 mm. With the clamping plates
-/// (`RimSupport::ClampedRimPlates`) the first is the same state, and the
-/// mirrored shape of the second, kept out of the lower plate, relaxes back
-/// to the natural state (monostable either way).
+/// The clamp-corner verdicts of docs/fe.md ("The clamp corner", with the
+/// dilatation penalty) for the bonded clamp, H = 15 mm, T = 4.2 mm
+/// (T/R = 0.1653), on the meshes the docs cite: a regression pin of the
+/// verdict and the fold thickness (their printed digits), and two
+/// properties: a fold is not a collapsed element (the notes say where the
+/// branch ends and that it lies at the clamp corner), and the fold rises
+/// under refinement (it sits just below 4.2 mm on every mesh up to 80 x 10).
+fn bonded_corner(n_along: usize, n_through: usize) -> InvertedStateSearch {
+    let s = shell(15.0, 4.2, n_along, n_through);
+    let r = find_inverted_state(&s, &AnalysisParams::default());
+    println!(
+        "{n_along}x{n_through}: {:?} {:?} {:?}",
+        r.verdict, r.thickness_continuation, r.notes
+    );
+    r
+}
+
+/// 32 x 4 (the default mesh): monostable, the mirrored shape relaxes back
+/// to the natural state.
 #[test]
-#[ignore = "default mesh, a few seconds in release"]
-fn default_mesh_thick_shells() {
-    let p = AnalysisParams::default();
-    let s = shell(15.0, 4.2, 32, 4);
-    let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
-    assert!((r.thickness_continuation.unwrap().1 - 4.2e-3).abs() < 1e-12);
-    let w = s.pole_displacement(r.state.as_ref().unwrap());
-    let s = with_plates(15.0, 4.2, 32, 4);
-    let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
-    let st = r.state.as_ref().unwrap();
-    assert!(s.problem.plate_penetration(st) < 1e-9);
-    assert!((s.pole_displacement(st) - w).abs() < 1e-9, "{w:e}");
-    let s = shell(12.0, 5.0, 32, 4);
-    let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
-    let t_end = r.thickness_continuation.unwrap().1;
-    assert!((t_end - 3.63e-3).abs() < 0.05e-3, "{t_end:e}");
-    let s = with_plates(12.0, 5.0, 32, 4);
-    let r = find_inverted_state(&s, &p);
+#[ignore = "release, 10 s: default mesh"]
+fn bonded_clamp_thick_shell_is_monostable_on_the_default_mesh() {
+    let r = bonded_corner(32, 4);
     assert_eq!(
         r.verdict,
         InvertedSearch::ReturnedToNatural,
         "{:?}",
         r.notes
     );
+    assert!(r.state.is_none());
 }
 
-/// 64 x 8: the inverted state of H = 15 mm is carried up to T = 3.75 mm,
-/// where the inner element at the clamp corner collapses, pushed into the
-/// lower plate. With the (sharp-edged) plates it ends at T = 3.93 mm,
-/// where that element collapses too (Gauss-point J 0.002): no inverted
-/// state at T = 4.2 mm on this mesh either way. At T = 3.5 mm with the plates the
-/// inverted state presses the inner surface against the lower plate's
-/// edge and stays out of it (without them a node ends 0.027 mm inside).
+/// 64 x 8: the inverted branch folds at T = 4.165 mm, no element collapsed.
 #[test]
-#[ignore = "64 x 8 mesh, about 20 s in release"]
-fn refined_mesh_thick_shell_ends_at_the_clamp_corner() {
-    let p = AnalysisParams::default();
-    let s = shell(15.0, 4.2, 64, 8);
-    let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
-    assert!(
-        r.notes.iter().any(|n| n.contains("collapses")),
-        "{:?}",
-        r.notes
-    );
-    // and says that the end may be the corner's
-    assert!(
-        r.notes
-            .iter()
-            .any(|n| n.contains("lies at the clamp corner")),
-        "{:?}",
-        r.notes
-    );
-    // 48 x 6 without the plates: an inverted state, partly inside the
-    // lower plate (reported in the analysis' notes)
-    let s48 = shell(15.0, 4.2, 48, 6);
-    let r = find_inverted_state(&s48, &p);
-    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
-    let overlap = s48.plate_overlap(r.state.as_ref().unwrap());
-    assert!((overlap - 1.48e-5).abs() < 0.1e-5, "{overlap:e}");
-    let s = with_plates(15.0, 4.2, 64, 8);
-    let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::BranchFolds, "{:?}", r.notes);
-    let t_end = r.thickness_continuation.unwrap().1;
-    assert!((t_end - 3.93e-3).abs() < 0.05e-3, "{t_end:e}");
-    assert!(
-        r.notes.iter().any(|n| n.contains("collapses")),
-        "{:?}",
-        r.notes
-    );
-    let s = with_plates(15.0, 3.5, 64, 8);
-    let r = find_inverted_state(&s, &p);
-    assert_eq!(r.verdict, InvertedSearch::Found, "{:?}", r.notes);
-    let pen = s.problem.plate_penetration(r.state.as_ref().unwrap());
-    assert!(pen < 1e-6, "{pen:e}");
+#[ignore = "release, 40 s: 48 x 6 and 64 x 8 meshes"]
+fn bonded_clamp_thick_shell_folds_just_below_4_2_mm_rising_under_refinement() {
+    let mut folds = Vec::new();
+    for ((na, nt), expected) in [((48, 6), 4.143e-3), ((64, 8), 4.165e-3)] {
+        let r = bonded_corner(na, nt);
+        assert_eq!(
+            r.verdict,
+            InvertedSearch::BranchFolds,
+            "{na}x{nt}: {:?}",
+            r.notes
+        );
+        assert!(r.state.is_none());
+        let t_end = r.thickness_continuation.unwrap().1;
+        assert!((t_end - expected).abs() < 0.001e-3, "{na}x{nt}: {t_end:e}");
+        assert!(
+            !r.notes.iter().any(|n| n.contains("collapses"))
+                && r.notes.iter().any(|n| n.contains("at a fold")),
+            "{na}x{nt}: {:?}",
+            r.notes
+        );
+        folds.push(t_end);
+    }
+    assert!(folds[1] > folds[0], "{folds:?}");
 }
 
 /// The clamp corner as smooth contact (`RimSupport::RoundedPlates`): the

@@ -91,7 +91,9 @@ fn radii_through_peak(ratio: f64) -> Vec<f64> {
         .collect()
 }
 
-fn check(ratio: f64, n_radial: usize, n_angular: usize, tol: f64) -> (f64, f64) {
+/// `tol`: the largest relative pressure error along the path; `peak_tol`:
+/// the error of the pressure maximum.
+fn check(ratio: f64, n_radial: usize, n_angular: usize, tol: f64, peak_tol: f64) -> (f64, f64) {
     let radii = radii_through_peak(ratio);
     let r = run(ratio, n_radial, n_angular, &radii);
     let sphere = ThickSphere {
@@ -123,23 +125,26 @@ fn check(ratio: f64, n_radial: usize, n_angular: usize, tol: f64) -> (f64, f64) 
     let total: usize = r.path.iter().map(|p| p.newton.iterations).sum();
     assert!(total <= 4 * r.path.len(), "{total} Newton iterations");
     assert!(worst < tol, "pressure error {worst:e}");
-    assert!(peak_err < tol, "peak error {peak_err:e}");
+    assert!(peak_err < peak_tol, "peak error {peak_err:e}");
     (worst, peak_err)
 }
 
 #[test]
 fn sphere_ratio_1_1() {
-    check(1.1, 2, 4, 5e-3);
+    // achieved 6.7e-5 and 1.2e-6
+    check(1.1, 2, 4, 1.5e-4, 3e-6);
 }
 
 #[test]
 fn sphere_ratio_1_5() {
-    check(1.5, 3, 4, 5e-3);
+    // achieved 2.7e-4 and 6.4e-6
+    check(1.5, 3, 4, 5e-4, 1.5e-5);
 }
 
 #[test]
 fn sphere_ratio_2() {
-    check(2.0, 4, 4, 5e-3);
+    // achieved 8.0e-4 and 1.3e-5
+    check(2.0, 4, 4, 1.6e-3, 3e-5);
 }
 
 /// Error of the pressure at `a = 1.4 A` (B/A = 2) on meshes `n x n`.
@@ -159,7 +164,9 @@ fn mesh_convergence_rate_is_measured() {
         errors.windows(2).all(|e| e[1] < e[0]),
         "error must decrease with refinement"
     );
-    assert!(rates.iter().all(|&r| r > 1.5), "rates {rates:?}");
+    // Q9 displacements: fourth order in the pressure here (measured 5.3
+    // and 4.4 on 1 -> 2 -> 4)
+    assert!(rates.iter().all(|&r| r > 3.8), "rates {rates:?}");
 }
 
 #[test]

@@ -32,6 +32,11 @@ fn speed_and_width_match_the_continuum_away_from_e_min() {
         assert!((c / ct - 1.0).abs() < 0.03, "speed {c} vs continuum {ct}");
         assert!((w / wt - 1.0).abs() < 0.05, "width {w} vs continuum {wt}");
         let (cn, cl) = (p.c_nonlinear.unwrap(), p.c_lattice.unwrap());
+        println!(
+            "f = {f}: exact gas {:+.3} %, lattice {:+.3} %",
+            100.0 * (c / cn - 1.0),
+            100.0 * (c / cl - 1.0)
+        );
         assert!((c / cn - 1.0).abs() < 0.01, "speed {c} vs exact gas {cn}");
         assert!((c / cl - 1.0).abs() < 0.01, "speed {c} vs lattice {cl}");
     }
@@ -52,11 +57,15 @@ fn near_e_min_the_deviation_is_measured_not_hidden() {
     let (w, wt) = (p.w_discrete.unwrap(), p.w_theory.unwrap());
     assert!((w / wt - 1.0).abs() < 0.05, "width {w} vs {wt}");
     // the exact-gas kink is within 3 % here, with the lattice's rest
-    // energy within 0.5 %
+    // energy within 0.3 % (measured -0.22 %)
     let (cn, cl) = (p.c_nonlinear.unwrap(), p.c_lattice.unwrap());
-    println!("exact gas {cn:.2}, lattice {cl:.2}");
+    println!(
+        "exact gas {cn:.2} ({:+.3} %), lattice {cl:.2} ({:+.3} %)",
+        100.0 * (c / cn - 1.0),
+        100.0 * (c / cl - 1.0)
+    );
     assert!((c / cn - 1.0).abs() < 0.03, "speed {c} vs exact gas {cn}");
-    assert!((c / cl - 1.0).abs() < 0.005, "speed {c} vs lattice {cl}");
+    assert!((c / cl - 1.0).abs() < 0.003, "speed {c} vs lattice {cl}");
 }
 
 /// At E_in within 0.1 % of E_min even the exact-gas continuum is 7 % slow:
@@ -69,10 +78,13 @@ fn at_e_min_the_lattice_rest_energy_decides_the_speed() {
     let ratio = p.E_in_J / p.E_min_J;
     let c = p.c_discrete.unwrap();
     let (cn, cl) = (p.c_nonlinear.unwrap(), p.c_lattice.unwrap());
-    println!("f = 8: E_in/E_min = {ratio:.4}, c = {c:.2}, exact gas {cn:.2}, lattice {cl:.2}");
+    println!(
+        "f = 8: E_in/E_min = {ratio:.4}, c = {c:.2}, exact gas {cn:.2}, lattice {cl:.2} ({:+.3} %)",
+        100.0 * (c / cl - 1.0)
+    );
     assert!(ratio < 1.002);
     assert!(c / cn - 1.0 > 0.03, "the documented deviation: {c} vs {cn}");
-    assert!((c / cl - 1.0).abs() < 0.005, "speed {c} vs lattice {cl}");
+    assert!((c / cl - 1.0).abs() < 0.003, "speed {c} vs lattice {cl}");
     let (el, en) = (p.E_min_lattice_J.unwrap(), p.E_min_nonlinear_J.unwrap());
     assert!(el < en && en < p.E_min_J, "{el} {en} {}", p.E_min_J);
 }

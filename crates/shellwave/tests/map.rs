@@ -119,7 +119,10 @@ fn tiny_map_records_the_self_intersecting_point() {
         .unwrap();
     assert!((valid["H_over_R"].parse::<f64>().unwrap() - 0.39).abs() < 1e-12);
     assert_eq!(valid["status"], "ok", "{valid:?}");
-    assert!(["true", "false"].contains(&valid["bistable"].as_str()));
+    // H/R = 0.39, T/R = 0.24 is shallow and thick: monostable (figure 2's
+    // map puts the threshold of H/R = 0.39 near T/R = 0.12)
+    assert_eq!(valid["bistable"], "false", "{valid:?}");
+    assert_eq!(v["counts"]["monostable"], 1);
     for f in [
         "map.json",
         "map_release.png",

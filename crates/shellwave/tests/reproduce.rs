@@ -148,13 +148,14 @@ fn chromium() -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
+/// Needs Chromium: `#[ignore]`d so that `cargo test` runs without it, run
+/// by `.ci/run` (which installs it and fails if it cannot) with
+/// `--ignored`, and failing, not skipping, when no browser is found.
 #[test]
+#[ignore = "needs Chromium (apt-get install chromium, or SHELLWAVE_CHROMIUM); CI runs it"]
 fn the_page_renders_in_headless_chromium() {
     let Some(browser) = chromium() else {
-        eprintln!(
-            "skipped: no Chromium found (set SHELLWAVE_CHROMIUM or put chromium on the PATH)"
-        );
-        return;
+        panic!("no Chromium found: set SHELLWAVE_CHROMIUM or put chromium on the PATH");
     };
     let dir = tmp("chromium");
     small_run(&dir);

@@ -37,10 +37,11 @@ pub trait Material {
     /// `J = 1` only against its pressure basis, and under compression
     /// (`p > 0`) the term `-p d^2J` makes the dilatations it leaves free
     /// spurious negative modes: the Q9/P1 block of
-    /// `examples/pressure_spaces.rs` goes unstable at the stretch 0.84
-    /// (equibiaxial) and 0.76 (plane strain) on every mesh, where the
+    /// `examples/pressure_spaces.rs` goes unstable at the stretch 0.845
+    /// (equibiaxial) and 0.764 (plane strain) on every mesh, where the
     /// continuum is stable down to 0.666 and 0.544 (Biot). With
-    /// `kappa = 10 mu` it stays stable down to 0.66 and 0.53.
+    /// `kappa = 10 mu` it stays stable down to 0.650 and 0.525
+    /// (`tests/compressed_block.rs`).
     fn dilatation_penalty(&self) -> f64 {
         0.0
     }

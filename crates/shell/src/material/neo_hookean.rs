@@ -23,8 +23,8 @@ pub struct NeoHookean {
 
 /// Default dilatation penalty, in units of the shear modulus: enough to
 /// keep the Q9/P1 element free of spurious modes down to the continuum's
-/// surface-instability stretches (`examples/pressure_spaces.rs`: 0.66
-/// equibiaxial against 0.666, 0.53 in plane strain against 0.544), and
+/// surface-instability stretches (`tests/compressed_block.rs`: 0.650
+/// equibiaxial against 0.666, 0.525 in plane strain against 0.544), and
 /// small against the locking regime.
 pub const DILATATION_PENALTY: f64 = 10.0;
 

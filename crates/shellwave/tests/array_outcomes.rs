@@ -1,0 +1,191 @@
+//! The array outcomes that README.md and docs/model.md report, through the
+//! command line (`shellwave chain --json`). Each test says what it does:
+//! * **pin**: a regression pin of the reported number (switched counts,
+//!   first arrivals, final poles), at the digits the docs print;
+//! * **property**: what must hold whatever the numbers (a mirror image, an
+//!   ordering, a shell stopped between its saddle and its other state).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+use common::shellwave;
+
+struct Run {
+    switched: usize,
+    arrived_in_order: usize,
+    arrivals: Vec<Option<f64>>,
+    final_mm: Vec<f64>,
+}
+
+fn chain(args: &[&str]) -> Run {
+    let mut all = vec!["chain", "--json"];
+    all.extend_from_slice(args);
+    let out = shellwave(&all);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    Run {
+        switched: v["switched"].as_u64().unwrap() as usize,
+        arrived_in_order: v["arrived_in_order"].as_u64().unwrap() as usize,
+        arrivals: v["arrival_times_s"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t.as_f64())
+            .collect(),
+        final_mm: v["final_u_m"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|u| u.as_f64().unwrap() * 1e3)
+            .collect(),
+    }
+}
+
+fn assert_close(got: &[f64], expected: &[f64], tol: f64, what: &str) {
+    assert!(got.len() >= expected.len(), "{what}: {got:?}");
+    for (j, (g, e)) in got.iter().zip(expected).enumerate() {
+        assert!((g - e).abs() <= tol, "{what}, shell {}: {g} vs {e}", j + 1);
+    }
+}
+
+/// Pin (README "The arrays on the FE landscape", docs/model.md): on the FE
+/// table the published N = 10 tanh drive reaches only the driven shell;
+/// each shell ahead stops at about half the travel of the one before it.
+/// Property: shell 2 ends past its saddle (9.86 mm) and short of its other
+/// state (2 H_d = 29.25 mm), so the switched count is 2 with one arrival.
+#[test]
+fn fe_table_n10_forward_reaches_only_the_driven_shell() {
+    let r = chain(&[]);
+    assert_eq!((r.switched, r.arrived_in_order), (2, 1));
+    assert_eq!(r.arrivals[0], Some(0.136));
+    assert!(
+        r.arrivals[1..].iter().all(Option::is_none),
+        "{:?}",
+        r.arrivals
+    );
+    assert_close(
+        &r.final_mm,
+        &[29.25, 10.69, 5.88, 3.06, 1.51, 0.72],
+        0.005,
+        "final poles",
+    );
+    assert!(r.final_mm[1] > 9.86 && r.final_mm[1] < 29.25);
+    // the screening: each of shells 2 to 6 ends below 0.6 of the one before
+    for w in r.final_mm[1..6].windows(2) {
+        assert!(w[1] < 0.6 * w[0], "{:?}", r.final_mm);
+    }
+}
+
+/// Pin: backward on the FE table, the same outcome (one arrival, two
+/// switched), the array read from each shell's initial state.
+#[test]
+fn fe_table_n10_backward_reaches_only_the_driven_shell() {
+    let r = chain(&["--scenario", "n10-backward"]);
+    assert_eq!((r.switched, r.arrived_in_order), (2, 1));
+    assert_eq!(r.arrivals[9], Some(0.136));
+    assert!(
+        r.arrivals[..9].iter().all(Option::is_none),
+        "{:?}",
+        r.arrivals
+    );
+}
+
+/// Pin: N = 12 and the charged tunable shell (12 + 1) on the FE table: one
+/// arrival either way (README "Tunable shells").
+#[test]
+fn fe_table_n12_and_tunable_arrays_reach_only_the_driven_shell() {
+    for scenario in ["n12-forward", "tunable-12p1-forward"] {
+        let r = chain(&["--scenario", scenario]);
+        assert_eq!((r.switched, r.arrived_in_order), (2, 1), "{scenario}");
+    }
+}
+
+/// Pin (README, figure 8): on the analytic stand-in the same drive switches
+/// all 10, with these arrival times. Property: the backward wave is the
+/// forward one mirrored, arrival for arrival.
+#[test]
+fn stand_in_n10_switches_all_ten_and_mirrors() {
+    let f = chain(&["--landscape", "builtin:paper-standin"]);
+    assert_eq!((f.switched, f.arrived_in_order), (10, 10));
+    let t: Vec<f64> = f.arrivals.iter().map(|t| t.unwrap()).collect();
+    assert_close(
+        &t,
+        &[
+            0.136, 0.142238, 0.148782, 0.155699, 0.162849, 0.169517, 0.174695, 0.178137, 0.180173,
+            0.181117,
+        ],
+        2e-6,
+        "arrival times (s)",
+    );
+    let b = chain(&[
+        "--scenario",
+        "n10-backward",
+        "--landscape",
+        "builtin:paper-standin",
+    ]);
+    assert_eq!(b.switched, 10);
+    for j in 0..10 {
+        let (tf, tb) = (f.arrivals[j].unwrap(), b.arrivals[9 - j].unwrap());
+        assert!((tf - tb).abs() < 1e-9, "shell {}: {tf} vs {tb}", j + 1);
+    }
+}
+
+/// Pin (README "Tunable shells", figure 14): on the stand-in array the
+/// charged tunable shell at position 7 stops the wave from either end after
+/// 4 of 13 shells, where the 12 shells alone switch all 12; the shells
+/// ahead of it stop part-way (30, 25.5, 20.8, 15.8, 10.8, 5.9 mm) and the
+/// tunable shell moves 0.8 mm. Property: the two launches stop at the same
+/// count, at the mirrored arrival times.
+#[test]
+fn stand_in_tunable_array_stops_the_wave_after_four_shells() {
+    let plain = chain(&[
+        "--scenario",
+        "n12-forward",
+        "--landscape",
+        "builtin:paper-standin",
+    ]);
+    assert_eq!((plain.switched, plain.arrived_in_order), (12, 12));
+    let f = chain(&[
+        "--scenario",
+        "tunable-12p1-forward",
+        "--landscape",
+        "builtin:paper-standin",
+    ]);
+    assert_eq!((f.switched, f.arrived_in_order), (4, 4));
+    assert_close(
+        &f.final_mm,
+        &[30.0, 25.5, 20.8, 15.8, 10.8, 5.9, 0.8],
+        0.05,
+        "final poles",
+    );
+    let b = chain(&[
+        "--scenario",
+        "tunable-12p1-backward",
+        "--landscape",
+        "builtin:paper-standin",
+    ]);
+    assert_eq!((b.switched, b.arrived_in_order), (4, 4));
+    for j in 0..13 {
+        match (f.arrivals[j], b.arrivals[12 - j]) {
+            (Some(tf), Some(tb)) => assert!((tf - tb).abs() < 1e-9, "shell {}", j + 1),
+            (None, None) => {}
+            other => panic!("shell {}: {other:?}", j + 1),
+        }
+    }
+}
+
+/// Pin (issue 18's starting point): the 10 psi pulse on the FE table moves
+/// the first three shells in order and leaves none switched at t_end.
+#[test]
+fn fe_table_10_psi_pulse_leaves_no_shell_switched() {
+    let r = chain(&["--scenario", "p10psi-forward"]);
+    assert_eq!((r.switched, r.arrived_in_order), (0, 3));
+    assert!(
+        r.final_mm.iter().all(|u| u.abs() < 0.01),
+        "{:?}",
+        r.final_mm
+    );
+}
