@@ -68,6 +68,12 @@ pub enum Branch {
     Inverted,
 }
 
+/// Saddles whose energies differ by less than this fraction of the barrier
+/// are the same barrier (a double shell's two mirror-image saddles agree to
+/// 1e-16): the minimum energy path then runs through the one nearest the
+/// natural state, so that the choice does not hang on round-off.
+pub const SADDLE_TIE_TOLERANCE: f64 = 1e-9;
+
 /// One point of the published-style inflation/deflation path.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PathRecord {
@@ -1526,7 +1532,7 @@ pub(crate) fn analyse_case(
         ));
     }
     let saddle = inverted_state.as_ref().and_then(|inv| {
-        stationary
+        let between: Vec<(usize, &StationaryState)> = stationary
             .iter()
             .enumerate()
             .filter(|(_, s)| {
@@ -1534,7 +1540,18 @@ pub(crate) fn analyse_case(
                     && s.u_pole_m < natural.u_pole_m
                     && s.u_pole_m > inv.u_pole_m
             })
-            .min_by(|a, b| a.1.energy_j.total_cmp(&b.1.energy_j))
+            .collect();
+        let lowest = between
+            .iter()
+            .map(|(_, s)| s.energy_j)
+            .fold(f64::INFINITY, f64::min);
+        // saddles of equal energy (a double shell's mirror pair): the one
+        // nearest the natural state, whatever the round-off
+        let tie = SADDLE_TIE_TOLERANCE * (lowest - natural.energy_j).abs();
+        between
+            .into_iter()
+            .filter(|(_, s)| s.energy_j <= lowest + tie)
+            .max_by(|a, b| a.1.u_pole_m.total_cmp(&b.1.u_pole_m))
             .map(|(i, s)| (i, s.clone()))
     });
     let mu_rht = case.mu_rht;

@@ -55,23 +55,18 @@ fn levi_civita(i: usize, j: usize, k: usize) -> f64 {
 
 /// Second derivative of the determinant,
 /// `d^2 J / dF_iJ dF_kL = e_ikm e_JLn F_mn`.
+/// Only `i != k`, `J != L` contribute, each with the single `m = 3 - i - k`,
+/// `n = 3 - J - L`: 36 nonzero entries.
 pub fn determinant_hessian(f: &Mat3) -> Tangent {
     let mut h = [[0.0; 9]; 9];
     for i in 0..3 {
-        for jj in 0..3 {
-            for k in 0..3 {
-                for ll in 0..3 {
-                    let mut s = 0.0;
-                    for m in 0..3 {
-                        let e1 = levi_civita(i, k, m);
-                        if e1 == 0.0 {
-                            continue;
-                        }
-                        for n in 0..3 {
-                            s += e1 * levi_civita(jj, ll, n) * f[m][n];
-                        }
-                    }
-                    h[3 * i + jj][3 * k + ll] = s;
+        for k in (0..3).filter(|&k| k != i) {
+            let m = 3 - i - k;
+            let e1 = levi_civita(i, k, m);
+            for jj in 0..3 {
+                for ll in (0..3).filter(|&ll| ll != jj) {
+                    let n = 3 - jj - ll;
+                    h[3 * i + jj][3 * k + ll] = e1 * levi_civita(jj, ll, n) * f[m][n];
                 }
             }
         }

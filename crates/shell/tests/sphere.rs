@@ -210,23 +210,26 @@ fn newton_converges_quadratically() {
 }
 
 #[test]
-fn sparse_and_dense_lu_give_the_same_path() {
+fn dense_lu_sparse_lu_and_lblt_give_the_same_path() {
     let radii = radii_through_peak(2.0);
     let t0 = std::time::Instant::now();
     let dense = run_with(2.0, 4, 4, &radii, LinearSolver::DenseLu);
     let t1 = std::time::Instant::now();
     let sparse = run_with(2.0, 4, 4, &radii, LinearSolver::SparseLu);
     let t2 = std::time::Instant::now();
+    let lblt = run_with(2.0, 4, 4, &radii, LinearSolver::SparseLblt);
     println!(
-        "B/A = 2, 4x4, {} points: dense {:?}, sparse {:?}",
+        "B/A = 2, 4x4, {} points: dense {:?}, sparse LU {:?}",
         radii.len(),
         t1 - t0,
         t2 - t1
     );
-    for (d, s) in dense.path.iter().zip(&sparse.path) {
-        assert!((d.pressure - s.pressure).abs() <= 1e-10 * d.pressure.abs());
-        assert!((d.energy - s.energy).abs() <= 1e-10 * d.energy.abs());
-        assert!((d.volume - s.volume).abs() <= 1e-12 * d.volume.abs());
-        assert_eq!(d.newton.iterations, s.newton.iterations);
+    for other in [&sparse, &lblt] {
+        for (d, s) in dense.path.iter().zip(&other.path) {
+            assert!((d.pressure - s.pressure).abs() <= 1e-10 * d.pressure.abs());
+            assert!((d.energy - s.energy).abs() <= 1e-10 * d.energy.abs());
+            assert!((d.volume - s.volume).abs() <= 1e-12 * d.volume.abs());
+            assert_eq!(d.newton.iterations, s.newton.iterations);
+        }
     }
 }

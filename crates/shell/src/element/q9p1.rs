@@ -46,7 +46,15 @@ pub struct ElementOutput {
 }
 
 /// Nonzero entries `(i, J, value)` of `dF/du_(a,k)`; at most three.
-type DfEntries = ([(usize, usize, f64); 3], usize);
+/// The components `(i, J)` of the axisymmetric `F` that the displacements
+/// move: `F_rR, F_rZ, F_zR, F_zZ, F_tt` (the others are 0, or 1 on the
+/// diagonal, whatever the displacements).
+const ACTIVE: [(usize, usize); 5] = [(0, 0), (0, 1), (1, 0), (1, 1), (2, 2)];
+
+#[inline(always)]
+fn dot5(a: &[f64; 5], b: &[f64; 5]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
+}
 
 /// Evaluates one element. `x_ref` are the nodal reference coordinates,
 /// `u` the nodal displacements, `p` the pressure coefficients; `element`
@@ -127,46 +135,41 @@ pub fn evaluate<M: Material>(
             out.deformed_volume += w * jdet;
             let stress = material.mixed_first_piola(&f, pressure);
             let cof = cofactor(&f);
-            let df: Vec<DfEntries> = (0..DISPLACEMENT_DOFS)
-                .map(|d| {
-                    let (a, k) = (d / 2, d % 2);
-                    let mut e = [(0, 0, 0.0); 3];
-                    e[0] = (k, 0, dnx[a][0]);
-                    e[1] = (k, 1, dnx[a][1]);
-                    if k == 0 {
-                        e[2] = (2, 2, n[a] / radius);
-                        (e, 3)
-                    } else {
-                        (e, 2)
-                    }
-                })
-                .collect();
+            // dF/du_d on the five components of F a displacement moves
+            // (rz-plane and hoop, `ACTIVE`): u_r of node a moves F_rR,
+            // F_rZ and F_tt (= r / R), u_z moves F_zR and F_zZ
+            let b: [[f64; 5]; DISPLACEMENT_DOFS] = std::array::from_fn(|d| {
+                let a = d / 2;
+                if d % 2 == 0 {
+                    [dnx[a][0], dnx[a][1], 0.0, 0.0, n[a] / radius]
+                } else {
+                    [0.0, 0.0, dnx[a][0], dnx[a][1], 0.0]
+                }
+            });
+            let on =
+                |m: &Mat3| -> [f64; 5] { std::array::from_fn(|c| m[ACTIVE[c].0][ACTIVE[c].1]) };
+            let (stress5, cof5) = (on(&stress), on(&cof));
             for q in 0..PRESSURE_DOFS {
                 out.residual_p[q] -= w * (jdet - 1.0) * pn[q];
             }
-            for (d, (e, ne)) in df.iter().enumerate() {
-                let mut s = 0.0;
-                let mut c = 0.0;
-                for &(i, jj, v) in &e[..*ne] {
-                    s += stress[i][jj] * v;
-                    c += cof[i][jj] * v;
-                }
-                out.residual_u[d] += w * s;
+            for (d, bd) in b.iter().enumerate() {
+                out.residual_u[d] += w * dot5(&stress5, bd);
+                let c = dot5(&cof5, bd);
                 for q in 0..PRESSURE_DOFS {
                     out.k_up[d][q] -= w * c * pn[q];
                 }
             }
             if with_tangent {
                 let a4 = material.mixed_tangent(&f, pressure);
-                for (d1, (e1, n1)) in df.iter().enumerate() {
-                    for (d2, (e2, n2)) in df.iter().enumerate().skip(d1) {
-                        let mut s = 0.0;
-                        for &(i, jj, v1) in &e1[..*n1] {
-                            for &(k, ll, v2) in &e2[..*n2] {
-                                s += v1 * a4[3 * i + jj][3 * k + ll] * v2;
-                            }
-                        }
-                        out.k_uu[d1][d2] += w * s;
+                let a5: [[f64; 5]; 5] = std::array::from_fn(|i| {
+                    let ii = 3 * ACTIVE[i].0 + ACTIVE[i].1;
+                    std::array::from_fn(|j| a4[ii][3 * ACTIVE[j].0 + ACTIVE[j].1])
+                });
+                for d1 in 0..DISPLACEMENT_DOFS {
+                    // t = w A : dF/du_d1
+                    let t: [f64; 5] = std::array::from_fn(|i| w * dot5(&a5[i], &b[d1]));
+                    for d2 in d1..DISPLACEMENT_DOFS {
+                        out.k_uu[d1][d2] += dot5(&t, &b[d2]);
                     }
                 }
             }
