@@ -15,8 +15,18 @@ use shell::stability::{
 };
 use shell::{NeoHookean, Problem};
 
-fn block(material: NeoHookean, lambda: f64) -> (Problem<NeoHookean>, shell::State) {
-    let (mesh, fixed) = compressed_block(Compression::Equibiaxial, 6, 3, 0.01, 0.005, lambda);
+/// The block `nx x ny` (aspect `L/D = 2`, as `examples/biot_block.rs`)
+/// compressed by `lambda` and solved under pressure control at `P = 0`;
+/// `None` where Newton finds no equilibrium (only where the tangent is
+/// singular: at a threshold itself).
+fn solved_block(
+    material: NeoHookean,
+    kind: Compression,
+    nx: usize,
+    ny: usize,
+    lambda: f64,
+) -> Option<(Problem<NeoHookean>, shell::State)> {
+    let (mesh, fixed) = compressed_block(kind, nx, ny, 0.01, 0.005, lambda);
     let problem = Problem::new(mesh, material, &fixed, "top")
         .unwrap()
         .with_pressure_control();
@@ -26,7 +36,19 @@ fn block(material: NeoHookean, lambda: f64) -> (Problem<NeoHookean>, shell::Stat
         0.0,
         &NewtonParams::default(),
     )
-    .unwrap();
+    .ok()?;
+    Some((problem, state))
+}
+
+/// Smallest eigenvalue of the constrained tangent of a solved block.
+fn smallest_of(problem: &Problem<NeoHookean>, state: &shell::State) -> f64 {
+    let a = scaled_dense_tangent(problem, state, 0.0).unwrap();
+    let m = shell::element::PRESSURE_DOFS * problem.mesh.elements.len() + 1;
+    restricted_eigen(&a, m).unwrap().0[0]
+}
+
+fn block(material: NeoHookean, lambda: f64) -> (Problem<NeoHookean>, shell::State) {
+    let (problem, state) = solved_block(material, Compression::Equibiaxial, 6, 3, lambda).unwrap();
     // the homogeneous state is the equilibrium: the pole surface's stress-free
     // top, p = mu / lambda^4
     let p = state.element_pressure[0][0];
@@ -36,9 +58,7 @@ fn block(material: NeoHookean, lambda: f64) -> (Problem<NeoHookean>, shell::Stat
 
 fn smallest_eigenvalue(material: NeoHookean, lambda: f64) -> f64 {
     let (problem, state) = block(material, lambda);
-    let a = scaled_dense_tangent(&problem, &state, 0.0).unwrap();
-    let m = shell::element::PRESSURE_DOFS * problem.mesh.elements.len() + 1;
-    restricted_eigen(&a, m).unwrap().0[0]
+    smallest_of(&problem, &state)
 }
 
 #[test]
@@ -76,10 +96,8 @@ fn penalised_element_is_stable_to_the_continuum_threshold() {
     assert!(smallest_eigenvalue(NeoHookean::new(83e3), 0.60) < 0.0);
 }
 
-/// Smallest eigenvalue of the block's constrained tangent, for either
-/// compression, on an `nx x ny` mesh of aspect `L/D = 2` (as
-/// `examples/biot_block.rs`); `None` where Newton finds no equilibrium
-/// (only where the tangent is singular: at the threshold itself).
+/// Smallest eigenvalue for either compression on an `nx x ny` mesh;
+/// `None` where Newton finds no equilibrium.
 fn smallest_eigenvalue_of(
     material: NeoHookean,
     kind: Compression,
@@ -87,20 +105,8 @@ fn smallest_eigenvalue_of(
     ny: usize,
     lambda: f64,
 ) -> Option<f64> {
-    let (mesh, fixed) = compressed_block(kind, nx, ny, 0.01, 0.005, lambda);
-    let problem = Problem::new(mesh, material, &fixed, "top")
-        .unwrap()
-        .with_pressure_control();
-    let (state, _, _) = newton(
-        &problem,
-        &problem.reference_state(),
-        0.0,
-        &NewtonParams::default(),
-    )
-    .ok()?;
-    let a = scaled_dense_tangent(&problem, &state, 0.0).unwrap();
-    let m = shell::element::PRESSURE_DOFS * problem.mesh.elements.len() + 1;
-    Some(restricted_eigen(&a, m).unwrap().0[0])
+    let (problem, state) = solved_block(material, kind, nx, ny, lambda)?;
+    Some(smallest_of(&problem, &state))
 }
 
 /// The stretch at which the smallest eigenvalue changes sign, bisected in
