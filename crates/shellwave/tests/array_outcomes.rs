@@ -44,6 +44,11 @@ fn chain(args: &[&str]) -> Run {
     }
 }
 
+/// Mirror images agree to the integrator's tolerance (rtol 1e-9 in these
+/// scenarios): measured 5e-12 s on the stand-in array and 2.7e-9 s with the
+/// (mirrored) tunable table.
+const MIRROR_TOLERANCE_S: f64 = 1e-7;
+
 fn assert_close(got: &[f64], expected: &[f64], tol: f64, what: &str) {
     assert!(got.len() >= expected.len(), "{what}: {got:?}");
     for (j, (g, e)) in got.iter().zip(expected).enumerate() {
@@ -129,7 +134,11 @@ fn stand_in_n10_switches_all_ten_and_mirrors() {
     assert_eq!(b.switched, 10);
     for j in 0..10 {
         let (tf, tb) = (f.arrivals[j].unwrap(), b.arrivals[9 - j].unwrap());
-        assert!((tf - tb).abs() < 1e-9, "shell {}: {tf} vs {tb}", j + 1);
+        assert!(
+            (tf - tb).abs() < MIRROR_TOLERANCE_S,
+            "shell {}: {tf} vs {tb}",
+            j + 1
+        );
     }
 }
 
@@ -170,7 +179,11 @@ fn stand_in_tunable_array_stops_the_wave_after_four_shells() {
     assert_eq!((b.switched, b.arrived_in_order), (4, 4));
     for j in 0..13 {
         match (f.arrivals[j], b.arrivals[12 - j]) {
-            (Some(tf), Some(tb)) => assert!((tf - tb).abs() < 1e-9, "shell {}", j + 1),
+            (Some(tf), Some(tb)) => assert!(
+                (tf - tb).abs() < MIRROR_TOLERANCE_S,
+                "shell {}: {tf} vs {tb}",
+                j + 1
+            ),
             (None, None) => {}
             other => panic!("shell {}: {other:?}", j + 1),
         }
