@@ -44,14 +44,10 @@ pub use error::ShellError;
 pub use material::{Material, NeoHookean};
 
 /// A short tag of the discrete formulation (the Q9/P1 element with the
-/// default dilatation penalty, in units of mu): part of every record and
+/// dilatation penalty `kappa`, in units of mu): part of every record and
 /// cache key, so that results computed with another formulation are not
-/// reused ("k10"; the records written before the penalty carry none).
-pub fn formulation_tag() -> String {
-    formulation_tag_for(material::neo_hookean::DILATATION_PENALTY)
-}
-
-/// [`formulation_tag`] of a dilatation penalty `kappa` (in units of mu).
+/// reused ("k10"; the records written before the penalty carry none). Take
+/// it from the material actually used: [`NeoHookean::formulation_tag`].
 pub fn formulation_tag_for(kappa: f64) -> String {
     format!("k{kappa}")
 }

@@ -118,3 +118,27 @@ fn thickness_continuation_finds_the_up_state_of_bent_guesses() {
     assert!((a.half_travel() - b.half_travel()).abs() < 1e-9);
     assert!((b.pole_height(&down_b) + b.half_travel()).abs() < 1e-9);
 }
+
+/// The formulation tag comes from the material actually used: a double
+/// shell computed with and without the dilatation penalty carries "k10" and
+/// "k0", and their stable states differ (the penalty changes the discrete
+/// solution).
+#[test]
+fn formulation_tags_follow_the_material_used() {
+    let mut with = DoubleShell::new(coarse()).unwrap();
+    let mut without = DoubleShell::new(DoubleShellParams {
+        dilatation_penalty: 0.0,
+        ..coarse()
+    })
+    .unwrap();
+    assert_eq!(with.params.material().formulation_tag(), "k10");
+    assert_eq!(without.params.material().formulation_tag(), "k0");
+    assert_eq!(with.problem.material.formulation_tag(), "k10");
+    assert_eq!(without.problem.material.formulation_tag(), "k0");
+    let (a, _, _) = with.stable_states(&NewtonParams::default()).unwrap();
+    let (b, _, _) = without.stable_states(&NewtonParams::default()).unwrap();
+    let (ea, eb) = (with.energy(&a).unwrap(), without.energy(&b).unwrap());
+    assert!((ea - eb).abs() > 1e-6 * ea, "{ea} vs {eb}");
+    let single = shell::SingleShellParams::default();
+    assert_eq!(single.material().formulation_tag(), "k10");
+}

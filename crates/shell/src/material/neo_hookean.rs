@@ -37,6 +37,12 @@ impl NeoHookean {
         }
     }
 
+    /// The tag of the discrete formulation this law gives
+    /// ([`crate::formulation_tag_for`] of its own penalty: "k10", "k0").
+    pub fn formulation_tag(&self) -> String {
+        crate::formulation_tag_for(self.dilatation_penalty)
+    }
+
     /// The law without the dilatation penalty (the plain mixed form).
     pub fn without_penalty(shear_modulus: f64) -> Self {
         Self {

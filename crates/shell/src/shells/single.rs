@@ -48,6 +48,14 @@ impl Default for SingleShellParams {
     }
 }
 
+impl SingleShellParams {
+    /// The material of the shell (the neo-Hookean law with the default
+    /// dilatation penalty).
+    pub fn material(&self) -> NeoHookean {
+        NeoHookean::new(self.shear_modulus)
+    }
+}
+
 /// A set-up single shell.
 #[derive(Debug, Clone)]
 pub struct SingleShell {
@@ -247,7 +255,7 @@ impl SingleShell {
             .add_node_sets(&mut mesh, params.profile.radius, params.profile.rim);
         let mut problem = Problem::new(
             mesh,
-            NeoHookean::new(params.shear_modulus),
+            params.material(),
             &params.support.fixed(),
             params.support.cavity_curve(),
         )?;

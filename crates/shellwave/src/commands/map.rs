@@ -270,6 +270,19 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
             format!("{}x{}x{}", m.n_along, m.n_through, m.grading),
         ),
     };
+    // the formulation of the material analyse_point builds
+    let material = match s.kind {
+        MapKind::Single => SingleShellParams {
+            shear_modulus: s.shear_modulus_pa,
+            ..SingleShellParams::default()
+        }
+        .material(),
+        MapKind::Double => DoubleShellParams {
+            shear_modulus: s.shear_modulus_pa,
+            ..DoubleShellParams::default()
+        }
+        .material(),
+    };
     format!(
         "{kind}|H={}|{thickness}={}|R={}|S={}|mu={}|mesh={mesh}|{support}|{}",
         p.h,
@@ -277,7 +290,7 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
         s.radius_m,
         s.rim_m,
         s.shear_modulus_pa,
-        shell::formulation_tag()
+        material.formulation_tag()
     )
 }
 

@@ -72,7 +72,7 @@ fn cache_file(records: &Path, p: &DoubleShellParams) -> PathBuf {
         p.profile.height * 1e6,
         p.profile.thickness * 1e6,
         p.mesh.tag(),
-        shell::formulation_tag()
+        p.material().formulation_tag()
     ))
 }
 

@@ -32,20 +32,20 @@ fn analysis_for(
         RimSupport::ClampedRim => String::new(),
         _ => format!("_{}", crate::commands::map::support_tag(support)),
     };
+    let params = SingleShellParams {
+        profile: ShellProfile::new(R, 0.59 * R, t, 0.02).context("fig1 geometry")?,
+        mesh,
+        support,
+        ..SingleShellParams::default()
+    };
     let file = records.join(format!(
         "fig1_T{:.0}um_mesh{}_{}{tag}.json",
         t * 1e6,
         mesh.tag(),
-        shell::formulation_tag()
+        params.material().formulation_tag()
     ));
     crate::figures::recorded(&file, || {
-        let profile = ShellProfile::new(R, 0.59 * R, t, 0.02).context("fig1 geometry")?;
-        let shell = SingleShell::new(SingleShellParams {
-            profile,
-            mesh,
-            support,
-            ..SingleShellParams::default()
-        })?;
+        let shell = SingleShell::new(params)?;
         eprintln!(
             "fig1: FE analysis of H/R = 0.59, T/R = {:.4} ({})",
             t / R,
