@@ -81,6 +81,23 @@ fn records(a: &ShellAnalysis, branch: Branch, leg: usize) -> Vec<&PathRecord> {
         .collect()
 }
 
+/// `int p d(dV)` along `branch` (natural: the deflation leg from the
+/// natural minimum; inverted: the inflation leg from the inverted one) to
+/// the saddle found on it, and that saddle's energy above the minimum.
+fn saddle_work(a: &ShellAnalysis, branch: Branch) -> (f64, f64) {
+    let (leg, name) = match branch {
+        Branch::Natural => (0, "Natural"),
+        Branch::Inverted => (1, "Inverted"),
+    };
+    let minimum = of_kind(a, StationaryKind::Minimum)[leg];
+    let saddle = of_kind(a, StationaryKind::Saddle)
+        .into_iter()
+        .find(|s| s.source.contains(name))
+        .unwrap_or_else(|| panic!("no saddle on the {name} branch: {:?}", a.stationary));
+    let w = work_to_zero_crossing(&records(a, branch, leg), minimum.dv_m3, saddle.dv_m3);
+    (w, saddle.energy_j - minimum.energy_j)
+}
+
 // ---------------------------------------------------------------------------
 // The fabricated single shell (R 25.4, H 15, T 2, S 20 mm, mu 83 kPa,
 // clamped rim), default 32 x 4 mesh: `shellwave shell`.
@@ -156,28 +173,9 @@ fn fabricated_shell_loaded_path_saddle_is_20_percent_above_the_lowest() {
 #[ignore = "release, 15 s (shared): the fabricated single shell on the default mesh"]
 fn fabricated_shell_barrier_is_the_work_of_the_path() {
     let a = single();
-    let minima = of_kind(a, StationaryKind::Minimum);
-    let saddles = of_kind(a, StationaryKind::Saddle);
     let (ub, ur) = (a.energy_barrier_j.unwrap(), a.energy_release_j.unwrap());
-    let inv_saddle = saddles
-        .iter()
-        .find(|s| s.source.contains("Inverted"))
-        .unwrap();
-    let w_inv = work_to_zero_crossing(
-        &records(a, Branch::Inverted, 1),
-        minima[1].dv_m3,
-        inv_saddle.dv_m3,
-    );
-    let nat_saddle = saddles
-        .iter()
-        .find(|s| s.source.contains("Natural"))
-        .unwrap();
-    let w_nat = work_to_zero_crossing(
-        &records(a, Branch::Natural, 0),
-        minima[0].dv_m3,
-        nat_saddle.dv_m3,
-    );
-    let e_nat = nat_saddle.energy_j - minima[0].energy_j;
+    let (w_inv, _) = saddle_work(a, Branch::Inverted);
+    let (w_nat, e_nat) = saddle_work(a, Branch::Natural);
     println!(
         "inverted branch: int p dV = {:.5} mJ against U_b - U_r = {:.5} mJ ({:.1e}); natural \
          branch: {:.5} against {:.5} mJ ({:.1e})",
@@ -277,16 +275,7 @@ fn double_shell_indices_and_barrier_by_the_work_of_the_path() {
         assert_eq!(s.index, expected, "{s:?}");
         assert_eq!(s.global_index, Some(expected), "{s:?}");
     }
-    let minima = of_kind(a, StationaryKind::Minimum);
-    let saddle = of_kind(a, StationaryKind::Saddle)
-        .into_iter()
-        .find(|s| s.source.contains("Natural"))
-        .unwrap();
-    let w = work_to_zero_crossing(
-        &records(a, Branch::Natural, 0),
-        minima[0].dv_m3,
-        saddle.dv_m3,
-    );
+    let (w, _) = saddle_work(a, Branch::Natural);
     println!(
         "int p dV = {:.5} mJ, U_b = {:.5} mJ ({:.1e})",
         w * 1e3,

@@ -270,18 +270,11 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
             format!("{}x{}x{}", m.n_along, m.n_through, m.grading),
         ),
     };
-    // the formulation of the material analyse_point builds
+    // the formulation of the material analyse_point builds (it does not
+    // depend on the profile)
     let material = match s.kind {
-        MapKind::Single => SingleShellParams {
-            shear_modulus: s.shear_modulus_pa,
-            ..SingleShellParams::default()
-        }
-        .material(),
-        MapKind::Double => DoubleShellParams {
-            shear_modulus: s.shear_modulus_pa,
-            ..DoubleShellParams::default()
-        }
-        .material(),
+        MapKind::Single => single_params(s, SingleShellParams::default().profile).material(),
+        MapKind::Double => double_params(s, DoubleShellParams::default().profile).material(),
     };
     format!(
         "{kind}|H={}|{thickness}={}|R={}|S={}|mu={}|mesh={mesh}|{support}|{}",
@@ -292,6 +285,26 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
         s.shear_modulus_pa,
         material.formulation_tag()
     )
+}
+
+/// The single shell a map point analyses.
+fn single_params(s: &MapSettings, profile: ShellProfile) -> SingleShellParams {
+    SingleShellParams {
+        profile,
+        shear_modulus: s.shear_modulus_pa,
+        mesh: s.mesh,
+        support: s.support,
+    }
+}
+
+/// The double shell a map point analyses.
+fn double_params(s: &MapSettings, profile: ShellProfile) -> DoubleShellParams {
+    DoubleShellParams {
+        profile,
+        shear_modulus: s.shear_modulus_pa,
+        mesh: s.mesh,
+        ..DoubleShellParams::default()
+    }
 }
 
 /// A finite value, or none.
@@ -347,21 +360,11 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
     let run = || -> Result<shell::ShellAnalysis, shell::ShellError> {
         match s.kind {
             MapKind::Single => {
-                let shell = SingleShell::new(SingleShellParams {
-                    profile,
-                    shear_modulus: s.shear_modulus_pa,
-                    mesh: s.mesh,
-                    support: s.support,
-                })?;
+                let shell = SingleShell::new(single_params(s, profile))?;
                 analyse_single(&shell, &params)
             }
             MapKind::Double => {
-                let mut shell = DoubleShell::new(DoubleShellParams {
-                    profile,
-                    shear_modulus: s.shear_modulus_pa,
-                    mesh: s.mesh,
-                    ..DoubleShellParams::default()
-                })?;
+                let mut shell = DoubleShell::new(double_params(s, profile))?;
                 analyse_double(&mut shell, &params).map(|d| d.analysis)
             }
         }
