@@ -77,6 +77,8 @@ pub struct State {
     /// node set under [`Control::MeanDisplacement`] (the cavity pressure is
     /// then zero).
     pub cavity_pressure: f64,
+    /// Gauge pressure of each [`GasChamber`] (empty without chambers).
+    pub chamber_pressure: Vec<f64>,
 }
 
 /// Global tangent as coordinate triplets `(row, column, value)`, duplicates
@@ -152,8 +154,35 @@ pub struct Problem<M> {
     /// material's; `None`: all 1).
     element_scale: Option<Vec<f64>>,
     sealed: Vec<SealedCavity>,
+    chambers: Vec<GasChamber>,
     contacts: Vec<SurfaceContact>,
     plates: Vec<PlateContact>,
+}
+
+/// A closed volume of air bounded by mesh faces, its gauge pressure an
+/// unknown (the tubes of the FE array; [`Problem::with_gas_chamber`]).
+///
+/// Its volume is `V(u) = offset + sum_c sign_c V_c(u)` over mesh curves
+/// ([`crate::cavity`]); the air held `V0` at `p_atm` (Boyle, crate
+/// `gas`). Mixed form: the Lagrangian gains `-pi (V(u) - V0) + Psi(pi)`
+/// with the complementary energy `Psi` of [`gas::complementary`], so
+/// `dL/dpi = -(V(u) - V_air(pi))` states Boyle's law, the faces carry the
+/// follower load `-pi dV/du`, and the tangent stays sparse: the chamber's
+/// row couples only the nodes of its faces (`-dV/du`), and its diagonal is
+/// `Psi''(pi) < 0`. Chambers that share a shell couple neighbouring
+/// shells through that shell's stiffness.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GasChamber {
+    /// Name in messages.
+    pub name: String,
+    /// `(curve, sign)` pairs of the boundary.
+    pub faces: Vec<(String, f64)>,
+    /// Constant part of the volume (m^3).
+    pub offset: f64,
+    /// Volume `V0` of the air at `p_atm` (m^3, > 0).
+    pub air_volume: f64,
+    /// Atmospheric pressure `p_atm` (Pa, > 0).
+    pub atmospheric_pressure: f64,
 }
 
 /// A sealed cavity holding trapped air and injected water (the cavities of
@@ -200,15 +229,19 @@ impl SealedCavity {
             )));
         }
         Ok((
-            pa * ((a - a0) - a0 * (a / a0).ln()),
-            pa * (1.0 - a0 / a),
-            pa * a0 / (a * a),
+            gas::energy(pa, a0, a),
+            -gas::gauge_pressure(pa, a0, a),
+            gas::stiffness(pa, a0, a),
         ))
     }
 
     /// Gauge pressure of the air at the cavity volume `v` (Pa).
     pub fn pressure(&self, v: f64) -> f64 {
-        self.atmospheric_pressure * (self.air_volume / (v - self.water_volume) - 1.0)
+        gas::gauge_pressure(
+            self.atmospheric_pressure,
+            self.air_volume,
+            v - self.water_volume,
+        )
     }
 }
 
@@ -277,6 +310,7 @@ impl<M: Material> Problem<M> {
             base_contact: None,
             element_scale: None,
             sealed: Vec::new(),
+            chambers: Vec::new(),
             contacts: Vec::new(),
             plates: Vec::new(),
         })
@@ -478,6 +512,66 @@ impl<M: Material> Problem<M> {
         Ok(self)
     }
 
+    /// The same problem with one more [`GasChamber`], its pressure the
+    /// unknown before the control multiplier. Fails on an unknown or empty
+    /// curve or a non-positive air volume or atmospheric pressure.
+    pub fn with_gas_chamber(mut self, chamber: GasChamber) -> Result<Self, ShellError> {
+        for (c, sign) in &chamber.faces {
+            if self.mesh.curve(c).is_empty() || !sign.is_finite() {
+                return Err(ShellError::InvalidInput(format!(
+                    "gas chamber {}: curve {c:?} is missing or empty (sign {sign})",
+                    chamber.name
+                )));
+            }
+        }
+        let ok = chamber.air_volume.is_finite()
+            && chamber.air_volume > 0.0
+            && chamber.atmospheric_pressure.is_finite()
+            && chamber.atmospheric_pressure > 0.0
+            && chamber.offset.is_finite();
+        if !ok {
+            return Err(ShellError::InvalidInput(format!(
+                "gas chamber {}: air {:e} m^3 and p_atm {:e} Pa must be positive",
+                chamber.name, chamber.air_volume, chamber.atmospheric_pressure
+            )));
+        }
+        self.chambers.push(chamber);
+        Ok(self)
+    }
+
+    /// The gas chambers ([`Self::with_gas_chamber`]).
+    pub fn gas_chambers(&self) -> &[GasChamber] {
+        &self.chambers
+    }
+
+    /// Current volume of the faces of gas chamber `k` (m^3; 0 if there is
+    /// none).
+    pub fn chamber_volume(&self, k: usize, state: &State) -> f64 {
+        self.chambers
+            .get(k)
+            .map_or(0.0, |c| c.offset + self.curves_volume(&c.faces, state))
+    }
+
+    /// `sum_c sign_c V_c(u)` over `(curve, sign)` pairs.
+    pub fn curves_volume(&self, curves: &[(String, f64)], state: &State) -> f64 {
+        curves
+            .iter()
+            .map(|(name, sign)| {
+                sign * self
+                    .mesh
+                    .curve(name)
+                    .iter()
+                    .map(|seg| segment_volume(&self.current(state, seg)).volume)
+                    .sum::<f64>()
+            })
+            .sum()
+    }
+
+    /// Equation number of the pressure of gas chamber `k`.
+    pub fn chamber_equation(&self, k: usize) -> usize {
+        self.n_free + PRESSURE_DOFS * self.mesh.elements.len() + k
+    }
+
     /// The sealed cavities ([`Self::with_sealed_cavity`]).
     pub fn sealed_cavities(&self) -> &[SealedCavity] {
         &self.sealed
@@ -517,20 +611,9 @@ impl<M: Material> Problem<M> {
 
     /// Current volume of sealed cavity `k` (m^3; 0 if there is none).
     pub fn sealed_volume(&self, k: usize, state: &State) -> f64 {
-        self.sealed.get(k).map_or(0.0, |c| {
-            c.offset
-                + c.curves
-                    .iter()
-                    .map(|(name, sign)| {
-                        sign * self
-                            .mesh
-                            .curve(name)
-                            .iter()
-                            .map(|seg| segment_volume(&self.current(state, seg)).volume)
-                            .sum::<f64>()
-                    })
-                    .sum::<f64>()
-        })
+        self.sealed
+            .get(k)
+            .map_or(0.0, |c| c.offset + self.curves_volume(&c.curves, state))
     }
 
     /// The same problem with the nodes of mesh curve `slave` kept on the
@@ -744,9 +827,9 @@ impl<M: Material> Problem<M> {
         self.n_free
     }
 
-    /// Total number of unknowns `n_u + 3 n_e + 1`.
+    /// Total number of unknowns `n_u + 3 n_e + n_chambers + 1`.
     pub fn unknowns(&self) -> usize {
-        self.n_free + PRESSURE_DOFS * self.mesh.elements.len() + 1
+        self.n_free + PRESSURE_DOFS * self.mesh.elements.len() + self.chambers.len() + 1
     }
 
     /// The undeformed, stress-free state (`p_e = p_0` of the material, `P = 0`).
@@ -758,6 +841,7 @@ impl<M: Material> Problem<M> {
                 self.mesh.elements.len()
             ],
             cavity_pressure: 0.0,
+            chamber_pressure: vec![0.0; self.chambers.len()],
         }
     }
 
@@ -803,6 +887,9 @@ impl<M: Material> Problem<M> {
             for (q, v) in pe.iter_mut().enumerate() {
                 *v += alpha * dx[self.n_free + PRESSURE_DOFS * e + q];
             }
+        }
+        for (k, p) in s.chamber_pressure.iter_mut().enumerate() {
+            *p += alpha * dx[self.chamber_equation(k)];
         }
         s.cavity_pressure += alpha * dx[self.unknowns() - 1];
         s
@@ -1023,6 +1110,54 @@ impl<M: Material> Problem<M> {
                 }
             }
         }
+        for (kc, c) in self.chambers.iter().enumerate() {
+            let ic = self.chamber_equation(kc);
+            let pi = state.chamber_pressure.get(kc).copied().unwrap_or(0.0);
+            let (pa, v0) = (c.atmospheric_pressure, c.air_volume);
+            if !(pi.is_finite() && pi > -pa) {
+                return Err(ShellError::InvalidInput(format!(
+                    "gas chamber {}: gauge pressure {pi:e} Pa is below vacuum",
+                    c.name
+                )));
+            }
+            let (_, dpsi, d2psi) = gas::complementary(pa, v0, pi);
+            let mut v = c.offset;
+            for (name, sign) in &c.faces {
+                for seg in self.mesh.curve(name) {
+                    let sv = segment_volume(&self.current(state, seg));
+                    v += sign * sv.volume;
+                    let eqs: [Option<usize>; 6] =
+                        std::array::from_fn(|d| self.dof_map[2 * seg[d / 2] + d % 2]);
+                    for (d1, eq1) in eqs.iter().enumerate() {
+                        let Some(i) = eq1 else { continue };
+                        g[*i] -= pi * sign * sv.gradient[d1];
+                        if let Some(k) = k.as_mut() {
+                            k.push(*i, ic, -sign * sv.gradient[d1]);
+                            k.push(ic, *i, -sign * sv.gradient[d1]);
+                            for (d2, eq2) in eqs.iter().enumerate() {
+                                if let Some(j) = eq2 {
+                                    k.push(*i, *j, -pi * sign * sv.hessian[d1][d2]);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ShellError::InvalidInput(format!(
+                    "gas chamber {}: volume {v:.4e} m^3 leaves no room for its air",
+                    c.name
+                )));
+            }
+            // Boyle's law in the mixed form; the energy reported is the
+            // gas energy at the faces' volume (equal to the Lagrangian's
+            // chamber terms at convergence)
+            g[ic] = -(v - v0) + dpsi;
+            energy += gas::energy(pa, v0, v);
+            if let Some(k) = k.as_mut() {
+                k.push(ic, ic, d2psi);
+            }
+        }
         let mut volume = 0.0;
         let volume_control = self.control == Control::Volume;
         let cavity_load = volume_control || pressure_control;
@@ -1234,6 +1369,96 @@ mod tests {
         assert!(quarter_sphere().with_element_scales(vec![1.0; 1]).is_err());
         assert!(quarter_sphere()
             .with_element_scales(vec![-1.0; n_e])
+            .is_err());
+    }
+
+    #[test]
+    fn gas_chambers_match_finite_differences_and_state_boyle() {
+        let mut p = quarter_sphere();
+        let outer = p.mesh.node_set("outer").to_vec();
+        let segs = (0..outer.len() / 2)
+            .map(|k| [outer[2 * k], outer[2 * k + 1], outer[2 * k + 2]])
+            .collect();
+        p.mesh.curves.insert("outer".into(), segs);
+        let v0 = p.cavity_volume(&p.reference_state());
+        let p = p
+            .with_gas_chamber(GasChamber {
+                name: "a".into(),
+                faces: vec![("inner".into(), -1.0), ("outer".into(), 0.5)],
+                offset: 9.0,
+                air_volume: 8.0,
+                atmospheric_pressure: 0.7,
+            })
+            .unwrap()
+            .with_gas_chamber(GasChamber {
+                name: "b".into(),
+                faces: vec![("outer".into(), -1.0)],
+                offset: 10.0,
+                air_volume: 3.5,
+                atmospheric_pressure: 0.7,
+            })
+            .unwrap();
+        assert_eq!(p.unknowns(), p.chamber_equation(1) + 2);
+        // K against differences of G (the Lagrangian check below uses the
+        // mixed chamber terms, not the reported gas energy)
+        let n = p.unknowns();
+        let dx: Vec<f64> = (0..n).map(|i| 0.03 * ((i as f64) * 0.77).sin()).collect();
+        let s = p.update(&p.reference_state(), &dx, 1.0);
+        let target = 1.1 * v0;
+        let ev = p.evaluate(&s, target, true).unwrap();
+        let k = ev.tangent.unwrap().to_dense();
+        let h = 1e-6;
+        let lag = |s: &State| {
+            let ev = p.evaluate(s, target, false).unwrap();
+            let mut l = ev.energy - s.cavity_pressure * (p.cavity_volume(s) - target);
+            for (kc, c) in p.gas_chambers().iter().enumerate() {
+                let (pa, a0) = (c.atmospheric_pressure, c.air_volume);
+                let v = p.chamber_volume(kc, s);
+                let pi = s.chamber_pressure[kc];
+                l += -gas::energy(pa, a0, v) - pi * (v - a0) + gas::complementary(pa, a0, pi).0;
+            }
+            l
+        };
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let (sp, sm) = (p.update(&s, &e, h), p.update(&s, &e, -h));
+            let gp = p.evaluate(&sp, target, false).unwrap().residual;
+            let gm = p.evaluate(&sm, target, false).unwrap().residual;
+            for i in 0..n {
+                let fd = (gp[i] - gm[i]) / (2.0 * h);
+                assert!(
+                    (fd - k[(i, j)]).abs() < 1e-6,
+                    "K({i},{j}) = {} vs {fd}",
+                    k[(i, j)]
+                );
+            }
+            let fd = (lag(&sp) - lag(&sm)) / (2.0 * h);
+            assert!((fd - ev.residual[j]).abs() < 1e-7, "G({j})");
+        }
+        // a chamber row vanishes exactly when Boyle's law holds
+        let mut s2 = s.clone();
+        for (kc, c) in p.gas_chambers().iter().enumerate() {
+            let v = p.chamber_volume(kc, &s2);
+            s2.chamber_pressure[kc] = gas::gauge_pressure(c.atmospheric_pressure, c.air_volume, v);
+        }
+        let ev2 = p.evaluate(&s2, target, false).unwrap();
+        for kc in 0..2 {
+            let g = ev2.residual[p.chamber_equation(kc)];
+            assert!(g.abs() < 1e-13, "chamber {kc} residual {g:e}");
+        }
+        // below vacuum, or no room for the air: an error, not a NaN
+        let mut s3 = s.clone();
+        s3.chamber_pressure[0] = -0.8;
+        assert!(p.evaluate(&s3, target, false).is_err());
+        assert!(quarter_sphere()
+            .with_gas_chamber(GasChamber {
+                name: "bad".into(),
+                faces: vec![("nope".into(), 1.0)],
+                offset: 0.0,
+                air_volume: 1.0,
+                atmospheric_pressure: 1.0,
+            })
             .is_err());
     }
 

@@ -162,7 +162,7 @@ impl AirSpring {
                 volume: v,
             });
         }
-        Ok(self.p_atm * (self.v0 / v - 1.0))
+        Ok(gas::gauge_pressure(self.p_atm, self.v0, v))
     }
 
     /// Force factor `c` (m^2) on a shell at `u`: `A` or `dV'(u)`.

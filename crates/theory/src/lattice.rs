@@ -184,7 +184,7 @@ impl Lattice<'_> {
         }
         for j in -1..self.n as isize {
             let v = self.volume(self.at(u, j), self.at(u, j + 1))?;
-            e += self.kappa * p * (v0 * (v0 / v).ln() + v - v0);
+            e += self.kappa * gas::energy(p, v0, v);
         }
         Ok(e)
     }
@@ -205,8 +205,8 @@ impl Lattice<'_> {
         for j in -1..n as isize {
             let (x, y) = (self.at(u, j), self.at(u, j + 1));
             let v = self.volume(x, y)?;
-            let dp = p * (v0 / v - 1.0);
-            let stiff = p * v0 / (v * v);
+            let dp = gas::gauge_pressure(p, v0, v);
+            let stiff = gas::stiffness(p, v0, v);
             let (sx, sy) = (l.swept_volume_slope(x), l.swept_volume_slope(y));
             let k = self.kappa;
             if j >= 0 {

@@ -4,7 +4,9 @@ pub mod ldlt;
 pub mod linear;
 pub mod newton;
 pub mod relax;
+pub mod system;
 
 pub use linear::{LinearSolver, LinearSystemSolver};
-pub use newton::{newton, newton_with, NewtonInfo, NewtonParams};
+pub use newton::{newton, newton_with, solve, NewtonInfo, NewtonParams};
 pub use relax::{relax, RelaxParams, RelaxPoint, Relaxation};
+pub use system::{NonlinearSystem, Static};

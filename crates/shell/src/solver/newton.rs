@@ -9,6 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::linear::{LinearSolver, LinearSystemSolver};
+use super::system::{NonlinearSystem, Static};
 use crate::assembly::{Evaluation, Problem, State};
 use crate::error::ShellError;
 use crate::material::Material;
@@ -71,9 +72,9 @@ pub struct NewtonInfo {
     pub step_lengths: Vec<f64>,
 }
 
-/// Solves `G(x) = 0` for the prescribed cavity volume `target` from `start`.
-/// On failure the error's `reason` says why; `step` is filled with 0 and
-/// set by the caller.
+/// Solves `G(x) = 0` of `problem` at the prescribed value `target` of its
+/// control from `start`. On failure the error's `reason` says why; `step`
+/// is filled with 0 and set by the caller.
 pub fn newton<M: Material>(
     problem: &Problem<M>,
     start: &State,
@@ -93,14 +94,27 @@ pub fn newton_with<M: Material>(
     params: &NewtonParams,
     linear: &mut LinearSystemSolver,
 ) -> Result<(State, Evaluation, NewtonInfo), ShellError> {
+    solve(&Static { problem, target }, start, params, linear)
+}
+
+/// Newton's method with line search (module doc) on any
+/// [`NonlinearSystem`]: the one Newton of continuation, relaxation
+/// landings and the time steps of the dynamics.
+pub fn solve<S: NonlinearSystem + ?Sized>(
+    system: &S,
+    start: &State,
+    params: &NewtonParams,
+    linear: &mut LinearSystemSolver,
+) -> Result<(State, Evaluation, NewtonInfo), ShellError> {
+    let target = system.target();
     let fail = |reason: String| ShellError::NoConvergence {
         step: 0,
         target,
         reason,
     };
     let mut state = start.clone();
-    let mut ev = problem.evaluate(&state, target, true)?;
-    let mut norm = problem.residual_norm(&ev.residual);
+    let mut ev = system.evaluate(&state, true)?;
+    let mut norm = system.residual_norm(&ev.residual);
     let mut info = NewtonInfo {
         iterations: 0,
         residual_norms: vec![norm],
@@ -139,11 +153,11 @@ pub fn newton_with<M: Material>(
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..=params.max_halvings {
-            let trial = problem.update(&state, &dx, alpha);
+            let trial = system.update(&state, &dx, alpha);
             // the full step is usually accepted: assemble its tangent at
             // once; shorter trials get the residual only
-            if let Ok(tev) = problem.evaluate(&trial, target, alpha == 1.0) {
-                let tn = problem.residual_norm(&tev.residual);
+            if let Ok(tev) = system.evaluate(&trial, alpha == 1.0) {
+                let tn = system.residual_norm(&tev.residual);
                 if tn.is_finite() && tn <= (1.0 - ARMIJO * alpha) * norm {
                     accepted = Some((trial, tev, tn));
                     break;
@@ -153,14 +167,14 @@ pub fn newton_with<M: Material>(
         }
         let accepted = match accepted {
             Some((t, tev, tn)) if tev.tangent.is_none() => {
-                let full = problem.evaluate(&t, target, true)?;
+                let full = system.evaluate(&t, true)?;
                 Some((t, full, tn))
             }
             other => other,
         };
         let accepted = match accepted {
             None if params.levenberg_marquardt => {
-                levenberg_marquardt_step(problem, &state, &ev, norm, target, params.linear_solver)?
+                levenberg_marquardt_step(system, &state, &ev, norm, params.linear_solver)?
             }
             other => other,
         };
@@ -182,22 +196,21 @@ pub fn newton_with<M: Material>(
 
 /// One Levenberg-Marquardt step ([`NewtonParams::levenberg_marquardt`]):
 /// the first shift `mu = 1e-6 mean(diag K_uu) / mean(M)`, `10^k` times
-/// that for `k < LM_TRIES`, whose full step lowers the residual.
-fn levenberg_marquardt_step<M: Material>(
-    problem: &Problem<M>,
+/// that for `k < LM_TRIES`, whose full step lowers the residual. `None`
+/// when none does, or the system has no metric.
+fn levenberg_marquardt_step<S: NonlinearSystem + ?Sized>(
+    system: &S,
     state: &State,
     ev: &Evaluation,
     norm: f64,
-    target: f64,
     solver: LinearSolver,
 ) -> Result<Option<(State, Evaluation, f64)>, ShellError> {
     // its own solver: the shifted pattern differs from Newton's
     let mut linear = LinearSystemSolver::new(solver);
-    let Some(k) = ev.tangent.as_ref() else {
+    let (Some(k), Some(metric)) = (ev.tangent.as_ref(), system.metric()) else {
         return Ok(None);
     };
-    let n_free = problem.free_displacements();
-    let metric = problem.lumped_metric();
+    let n_free = metric.len();
     let mut diag = 0.0;
     for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
         if i == j && i < n_free {
@@ -215,9 +228,9 @@ fn levenberg_marquardt_step<M: Material>(
             shifted.values.push(mu * m);
         }
         if let Ok(dx) = linear.solve(&shifted, &rhs) {
-            let trial = problem.update(state, &dx, 1.0);
-            if let Ok(tev) = problem.evaluate(&trial, target, true) {
-                let tn = problem.residual_norm(&tev.residual);
+            let trial = system.update(state, &dx, 1.0);
+            if let Ok(tev) = system.evaluate(&trial, true) {
+                let tn = system.residual_norm(&tev.residual);
                 if tn.is_finite() && tn < norm {
                     return Ok(Some((trial, tev, tn)));
                 }
