@@ -107,7 +107,7 @@ impl Tangent {
         }
     }
 
-    fn push(&mut self, i: usize, j: usize, v: f64) {
+    pub(crate) fn push(&mut self, i: usize, j: usize, v: f64) {
         self.rows.push(i);
         self.cols.push(j);
         self.values.push(v);

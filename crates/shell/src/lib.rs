@@ -18,7 +18,9 @@ pub mod assembly;
 pub mod cavity;
 pub mod constraints;
 pub mod contact;
+
 pub mod continuation;
+pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod material;

@@ -420,6 +420,12 @@ impl DoubleShell {
         })
     }
 
+    /// The pole cap's nodes and weights (summing to one): the pole height
+    /// is `sum_a w_a u_z,a` ([`Self::pole_height`]).
+    pub fn pole_cap(&self) -> (&[usize], &[f64]) {
+        (&self.pole_nodes, &self.pole_weights)
+    }
+
     /// Pole height above the flat configuration: area mean of `u_z` over
     /// the bond surface's pole cap.
     pub fn pole_height(&self, state: &State) -> f64 {

@@ -27,6 +27,8 @@ pub struct ChainArgs {
     /// list the built-in scenarios and exit
     #[arg(long)]
     pub list: bool,
+    #[command(flatten)]
+    pub fe: crate::commands::chain_fe::FeArgs,
 }
 
 /// The JSON printed by `--json`: the result without its long histories.
@@ -68,6 +70,19 @@ pub fn run(args: ChainArgs) -> Result<()> {
     let mut file = ScenarioFile::load(name)?;
     let before = format!("{file:?}");
     file.apply(&args.overrides)?;
+    match args.fe.model.as_str() {
+        "reduced" => crate::commands::chain_fe::reject_fe_flags(&args.fe)?,
+        "fe" => {
+            return crate::commands::chain_fe::run(
+                &file,
+                &args.overrides,
+                &args.fe,
+                args.json,
+                args.out.as_ref(),
+            )
+        }
+        other => anyhow::bail!("--model {other}: expected reduced or fe"),
+    }
     // the description is the file's: say when the flags changed the case
     let modified = format!("{file:?}") != before;
     let mut sc = file.build()?;

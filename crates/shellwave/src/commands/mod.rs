@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod chain;
+pub mod chain_fe;
 pub mod figure;
 pub mod map;
 pub mod reproduce;
