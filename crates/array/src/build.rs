@@ -387,10 +387,16 @@ impl FeArray {
         self.pole_height(j, state) + self.half_travel
     }
 
-    /// Volume shell `j` has swept into the tube below it since `initial`
-    /// (m^3): `V_cavity - V_cavity(0)`.
+    /// Volume shell `j` has swept since `initial` (m^3): the mean of what
+    /// its lower face added to the tube below and its upper face took from
+    /// the tube above (equal for an incompressible shell with its rim
+    /// fixed; nearly equal with the dilatation penalty), so that a mirror
+    /// image sweeps the same.
     pub fn swept_volume(&self, j: usize, state: &State) -> f64 {
-        let f = [(self.shells[j].lower_face.clone(), 1.0)];
+        let f = [
+            (self.shells[j].lower_face.clone(), 0.5),
+            (self.shells[j].upper_face.clone(), 0.5),
+        ];
         self.problem.curves_volume(&f, state) - self.problem.curves_volume(&f, &self.initial)
     }
 

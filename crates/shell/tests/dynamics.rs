@@ -47,7 +47,7 @@ fn free_motion(
     let mut hist = vec![(0.0, problem.free_displacement_vector(&m.state)[dof], e0)];
     let mut h = params.dt_initial;
     let (mut steps, mut rejected) = (0, 0);
-    while m.time < t_end {
+    while m.time < t_end * (1.0 - 1e-12) {
         let s = it.advance(problem, &m, h, t_end - m.time, &|_| 0.0).unwrap();
         h = s.h_next;
         steps += 1;
@@ -96,34 +96,52 @@ fn small_oscillations_ring_at_the_lowest_eigenfrequency() {
     assert!((measured / period - 1.0).abs() < 5e-3);
 }
 
+/// Largest `|E - E0| / E0` over the history, and over its first tenth.
+fn drift(hist: &[(f64, f64, f64)]) -> (f64, f64) {
+    let e0 = hist[0].2;
+    let d = |h: &[(f64, f64, f64)]| h.iter().map(|x| (x.2 - e0).abs()).fold(0.0, f64::max) / e0;
+    (d(hist), d(&hist[..hist.len() / 10]))
+}
+
 #[test]
+#[ignore = "release, 25 s: 6000 time steps"]
 fn undamped_trapezoidal_motion_conserves_energy() {
+    // a shell released from its static state under 30 Pa, undamped,
+    // rho_inf = 1, fixed steps, 50 periods of its lowest mode: the energy
+    // error of the trapezoidal rule on a nonlinear system stays bounded
+    // (no growth from the first tenth to the end) and falls at second
+    // order with the step
     let p = coarse_shell();
     let mass = MassMatrix::consistent(&p, DENSITY).unwrap();
     let rest = p.reference_state();
     let mode = lowest_mode(&p, &rest, 0.0, &mass).unwrap();
     let dof = largest(&mode.shape[..mass.size()]);
-    // a finite amplitude: the static state under 30 Pa of cavity pressure,
-    // released
     let (start, _, _) = shell::solver::newton(&p, &rest, 30.0, &Default::default()).unwrap();
-    eprintln!(
-        "released from {:.3e} m at the largest dof",
-        p.free_displacement_vector(&start)[dof]
-    );
     let period = 2.0 * std::f64::consts::PI / mode.omega();
-    // fixed steps, T/40: with rho_inf = 1 the constraint noise of the
-    // mixed element is undamped and the error control would chase it (use
-    // rho_inf < 1 with adaptive steps)
-    let params = DynamicsParams {
-        rho_inf: 1.0,
-        tolerance: 1e9,
-        dt_initial: period / 40.0,
-        dt_max: period / 40.0,
-        ..DynamicsParams::default()
-    };
-    let (hist, steps, rejected) = free_motion(&p, start, dof, 100.0 * period, params);
-    let e0 = hist[0].2;
-    let drift = hist.iter().map(|h| (h.2 - e0).abs()).fold(0.0, f64::max) / e0;
-    eprintln!("E0 {e0:.6e} J, max drift {drift:.3e}, {steps} steps, {rejected} rejected");
-    assert!(drift < 1e-3);
+    let mut drifts = Vec::new();
+    for steps_per_period in [40.0, 80.0] {
+        // fixed steps: with rho_inf = 1 the constraint noise of the mixed
+        // element is undamped and an error control would chase it (adaptive
+        // runs use rho_inf < 1)
+        let h = period / steps_per_period;
+        let params = DynamicsParams {
+            rho_inf: 1.0,
+            tolerance: 1e9,
+            dt_initial: h,
+            dt_max: h,
+            ..DynamicsParams::default()
+        };
+        let (hist, steps, rejected) = free_motion(&p, start.clone(), dof, 50.0 * period, params);
+        let (all, first) = drift(&hist);
+        eprintln!(
+            "T/{steps_per_period}: E0 {:.6e} J, drift {all:.3e} (first tenth {first:.3e}), {steps} \
+             steps, {rejected} rejected",
+            hist[0].2
+        );
+        assert!(all < 1.5 * first, "the energy error grows: {all:e} after {first:e}");
+        drifts.push(all);
+    }
+    let order = (drifts[0] / drifts[1]).log2();
+    eprintln!("energy error order {order:.2}");
+    assert!(order > 1.7, "energy error falls at order {order:.2}");
 }
