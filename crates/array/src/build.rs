@@ -158,7 +158,9 @@ impl ArrayParams {
     /// Checks the parameters, naming the first bad one.
     pub fn validate(&self) -> Result<(), ArrayError> {
         if self.n == 0 {
-            return Err(ArrayError::Input("the array needs at least one shell (n = 0)".into()));
+            return Err(ArrayError::Input(
+                "the array needs at least one shell (n = 0)".into(),
+            ));
         }
         check("tube length", self.tube_length, self.tube_length > 0.0)?;
         check("tube radius", self.tube_radius, self.tube_radius > 0.0)?;
@@ -171,7 +173,11 @@ impl ArrayParams {
             check("spacing", d, d > 0.0)?;
         }
         match self.excitation {
-            Excitation::Pressure { dp, start, duration } => {
+            Excitation::Pressure {
+                dp,
+                start,
+                duration,
+            } => {
                 check("pulse pressure", dp, dp > -self.p_atm)?;
                 check("pulse start", start, start >= 0.0)?;
                 check("pulse duration", duration, duration > 0.0)?;
@@ -211,8 +217,10 @@ fn replicate(one: &Mesh, n: usize) -> Mesh {
             all.extend(r.iter().copied());
         }
         for (name, set) in &one.node_sets {
-            m.node_sets
-                .insert(format!("s{j}/{name}"), set.iter().map(|a| a + off).collect());
+            m.node_sets.insert(
+                format!("s{j}/{name}"),
+                set.iter().map(|a| a + off).collect(),
+            );
         }
         for (name, curve) in &one.curves {
             m.curves.insert(
@@ -245,7 +253,11 @@ impl FeArray {
         let density = params.density.unwrap_or(params.shell_mass / vol);
         let shell_mass = density * vol;
         let alone = single.clone().with_pressure_control();
-        let start_one = if params.direction == Direction::Backward { &up } else { &down };
+        let start_one = if params.direction == Direction::Backward {
+            &up
+        } else {
+            &down
+        };
         let shell_omega = shell::dynamics::lowest_mode(
             &alone,
             start_one,
@@ -303,7 +315,8 @@ impl FeArray {
             .collect();
         // the tubes
         let inlet = if backward { n } else { 0 };
-        let v0 = std::f64::consts::PI * params.tube_radius * params.tube_radius * params.tube_length;
+        let v0 =
+            std::f64::consts::PI * params.tube_radius * params.tube_radius * params.tube_length;
         let mut tubes = vec![Tube::Open; n + 1];
         let mut prescribed = None;
         let mut chambers = 0;

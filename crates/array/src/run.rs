@@ -192,7 +192,11 @@ struct Drive {
 impl Drive {
     fn value(&self, t: f64) -> f64 {
         match self.excitation {
-            Excitation::Pressure { dp, start, duration } => {
+            Excitation::Pressure {
+                dp,
+                start,
+                duration,
+            } => {
                 if t > start && t <= start + duration {
                     dp
                 } else {
@@ -206,7 +210,11 @@ impl Drive {
     /// The value just after `t` (the new load at a pulse edge).
     fn after(&self, t: f64) -> f64 {
         match self.excitation {
-            Excitation::Pressure { dp, start, duration } => {
+            Excitation::Pressure {
+                dp,
+                start,
+                duration,
+            } => {
                 if t >= start && t < start + duration {
                     dp
                 } else {
@@ -237,7 +245,10 @@ pub fn simulate(
 ) -> Result<Outcome, ArrayError> {
     let clock = Instant::now();
     if !(run.t_end.is_finite() && run.t_end > 0.0) {
-        return Err(ArrayError::Input(format!("t_end = {} s must be positive", run.t_end)));
+        return Err(ArrayError::Input(format!(
+            "t_end = {} s must be positive",
+            run.t_end
+        )));
     }
     let p = &array.problem;
     let n = array.params.n;
@@ -250,13 +261,7 @@ pub fn simulate(
     let mass = MassMatrix::consistent(p, array.density)?;
     let moving_mass = mass.axial_mass(p) / n as f64;
     let ev0 = p.evaluate(&array.initial, drive.value(0.0), true)?;
-    let mut integrator = Integrator::new(
-        p,
-        mass,
-        run.damping,
-        ev0.tangent.as_ref(),
-        run.dynamics,
-    )?;
+    let mut integrator = Integrator::new(p, mass, run.damping, ev0.tangent.as_ref(), run.dynamics)?;
     // the start: at rest, the control met at t = 0
     let start = match array.params.excitation {
         Excitation::Tanh { .. } => {
@@ -310,7 +315,10 @@ pub fn simulate(
         let step = match integrator.advance(p, &motion, h, limit, &|t| drive.value(t)) {
             Ok(s) => s,
             Err(e) => {
-                stopped = Some(format!("time step from t = {:.6e} s failed: {e}", motion.time));
+                stopped = Some(format!(
+                    "time step from t = {:.6e} s failed: {e}",
+                    motion.time
+                ));
                 break;
             }
         };
@@ -372,16 +380,26 @@ pub fn simulate(
             stopped = Some(format!("writing the records failed: {e}"));
         }
         // a pulse edge: restart the accelerations under the new load
-        if breaks.iter().any(|&b| (b - motion.time).abs() <= 1e-12 * b.max(1.0)) {
-            match integrator.with_consistent_acceleration(p, motion.clone(), drive.after(motion.time))
-            {
+        if breaks
+            .iter()
+            .any(|&b| (b - motion.time).abs() <= 1e-12 * b.max(1.0))
+        {
+            match integrator.with_consistent_acceleration(
+                p,
+                motion.clone(),
+                drive.after(motion.time),
+            ) {
                 Ok(m) => motion = m,
                 Err(e) => stopped = Some(format!("restart at a pulse edge failed: {e}")),
             }
             h = run.dynamics.dt_initial;
         }
     }
-    let order: Vec<usize> = if backward { (0..n).rev().collect() } else { (0..n).collect() };
+    let order: Vec<usize> = if backward {
+        (0..n).rev().collect()
+    } else {
+        (0..n).collect()
+    };
     let mut velocity = Vec::new();
     for w in order.windows(2) {
         match (arrivals[w[0]], arrivals[w[1]]) {

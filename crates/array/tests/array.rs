@@ -79,15 +79,27 @@ fn bad_input_is_an_error_naming_it() {
     let a = FeArray::build(coarse(1), &nd).unwrap();
     let mut r = RunParams::study(&a, 0.01);
     r.dynamics.rho_inf = 1.5;
-    assert!(simulate(&a, &r, &mut Silent).unwrap_err().to_string().contains("rho_inf"));
+    assert!(simulate(&a, &r, &mut Silent)
+        .unwrap_err()
+        .to_string()
+        .contains("rho_inf"));
     let mut r = RunParams::study(&a, 0.01);
     r.damping.mass = -1.0;
-    assert!(simulate(&a, &r, &mut Silent).unwrap_err().to_string().contains("damping"));
+    assert!(simulate(&a, &r, &mut Silent)
+        .unwrap_err()
+        .to_string()
+        .contains("damping"));
     let mut r = RunParams::study(&a, 0.01);
     r.dynamics.dt_max = 0.0;
-    assert!(simulate(&a, &r, &mut Silent).unwrap_err().to_string().contains("dt_max"));
+    assert!(simulate(&a, &r, &mut Silent)
+        .unwrap_err()
+        .to_string()
+        .contains("dt_max"));
     let r = RunParams::study(&a, -1.0);
-    assert!(simulate(&a, &r, &mut Silent).unwrap_err().to_string().contains("t_end"));
+    assert!(simulate(&a, &r, &mut Silent)
+        .unwrap_err()
+        .to_string()
+        .contains("t_end"));
 }
 
 #[test]
@@ -176,7 +188,10 @@ fn a_backward_wave_mirrors_a_forward_one() {
     let h2 = 2.0 * af.half_travel;
     for j in 0..2 {
         let (uf, ub) = (f.shells[j].final_u_m, b.shells[1 - j].final_u_m);
-        eprintln!("shell {j}: forward {uf:.9e}, backward mirrored {:.9e}", h2 - ub);
+        eprintln!(
+            "shell {j}: forward {uf:.9e}, backward mirrored {:.9e}",
+            h2 - ub
+        );
         assert!((uf - (h2 - ub)).abs() < 1e-9 * h2);
         assert!(
             (f.shells[j].max_swept_volume_m3 - b.shells[1 - j].max_swept_volume_m3).abs()

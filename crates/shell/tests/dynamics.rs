@@ -48,7 +48,9 @@ fn free_motion(
     let mut h = params.dt_initial;
     let (mut steps, mut rejected) = (0, 0);
     while m.time < t_end * (1.0 - 1e-12) {
-        let s = it.advance(problem, &m, h, t_end - m.time, &|_| 0.0).unwrap();
+        let s = it
+            .advance(problem, &m, h, t_end - m.time, &|_| 0.0)
+            .unwrap();
         h = s.h_next;
         steps += 1;
         rejected += s.rejected;
@@ -138,7 +140,10 @@ fn undamped_trapezoidal_motion_conserves_energy() {
              steps, {rejected} rejected",
             hist[0].2
         );
-        assert!(all < 1.5 * first, "the energy error grows: {all:e} after {first:e}");
+        assert!(
+            all < 1.5 * first,
+            "the energy error grows: {all:e} after {first:e}"
+        );
         drifts.push(all);
     }
     let order = (drifts[0] / drifts[1]).log2();

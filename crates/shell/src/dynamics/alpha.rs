@@ -128,7 +128,9 @@ impl DynamicsParams {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(ShellError::InvalidInput(format!("{name} = {v} must be positive")))
+                Err(ShellError::InvalidInput(format!(
+                    "{name} = {v} must be positive"
+                )))
             }
         };
         positive("tolerance", self.tolerance)?;
@@ -361,9 +363,9 @@ impl<M: Material> Integrator<M> {
     ) -> Result<Motion, ShellError> {
         let nu = self.mass.size();
         let ev = problem.evaluate(&motion.state, target, true)?;
-        let k = ev
-            .tangent
-            .ok_or_else(|| ShellError::InvalidInput("consistent acceleration: no tangent".into()))?;
+        let k = ev.tangent.ok_or_else(|| {
+            ShellError::InvalidInput("consistent acceleration: no tangent".into())
+        })?;
         let mut a = crate::assembly::Tangent {
             size: k.size,
             rows: Vec::with_capacity(k.rows.len()),
@@ -394,7 +396,11 @@ impl<M: Material> Integrator<M> {
     /// `C v`.
     pub fn damping_force(&self, v: &[f64]) -> Vec<f64> {
         let mut f: Vec<f64> = if self.damping.mass > 0.0 {
-            self.mass.apply(v).iter().map(|x| self.damping.mass * x).collect()
+            self.mass
+                .apply(v)
+                .iter()
+                .map(|x| self.damping.mass * x)
+                .collect()
         } else {
             vec![0.0; v.len()]
         };
@@ -423,7 +429,11 @@ impl<M: Material> Integrator<M> {
             .map(|(a, b)| 0.5 * (a + b))
             .collect();
         let cv = self.damping_force(&vm);
-        u1.iter().zip(&u0).zip(&cv).map(|((a, b), c)| (a - b) * c).sum()
+        u1.iter()
+            .zip(&u0)
+            .zip(&cv)
+            .map(|((a, b), c)| (a - b) * c)
+            .sum()
     }
 
     /// One step of length `h` from `prev` with the control at `target`
@@ -438,9 +448,7 @@ impl<M: Material> Integrator<M> {
         let c = self.coefficients;
         let u0 = problem.free_displacement_vector(&prev.state);
         let predictor: Vec<f64> = (0..u0.len())
-            .map(|i| {
-                u0[i] + h * prev.velocity[i] + h * h * (0.5 - c.beta) * prev.algorithmic[i]
-            })
+            .map(|i| u0[i] + h * prev.velocity[i] + h * h * (0.5 - c.beta) * prev.algorithmic[i])
             .collect();
         // start Newton from a_{n+1} = a_n
         let mut dx = vec![0.0; problem.unknowns()];
@@ -473,8 +481,7 @@ impl<M: Material> Integrator<M> {
         // residual; report the static one (energy and volume are static)
         ev.tangent = None;
         let error = (h * h * (c.beta - 1.0 / 6.0).abs())
-            * ud
-                .iter()
+            * ud.iter()
                 .zip(&prev.acceleration)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max)
@@ -512,7 +519,7 @@ impl<M: Material> Integrator<M> {
         let mut iterations = 0;
         let mut last_failure: Option<ShellError> = None;
         loop {
-            if !(h >= p.dt_min) {
+            if h.is_nan() || h < p.dt_min {
                 return Err(ShellError::NoConvergence {
                     step: rejected,
                     target: prev.time,

@@ -44,7 +44,9 @@ pub fn lowest_mode<M: Material>(
     let n = problem.unknowns();
     let nu = mass.size();
     let mut linear = LinearSystemSolver::new(Default::default());
-    let mut x: Vec<f64> = (0..nu).map(|i| 1.0 + 0.1 * ((i as f64) * 0.7).sin()).collect();
+    let mut x: Vec<f64> = (0..nu)
+        .map(|i| 1.0 + 0.1 * ((i as f64) * 0.7).sin())
+        .collect();
     let norm = mass.inner(&x, &x).sqrt();
     x.iter_mut().for_each(|v| *v /= norm);
     let mut omega2 = f64::NAN;

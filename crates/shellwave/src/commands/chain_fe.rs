@@ -182,7 +182,9 @@ impl Writer {
                 let mut head = vec!["t_s".to_string(), "h_s".into()];
                 head.extend((1..=n).map(|j| format!("u{j}_m")));
                 head.extend((0..=n).map(|j| format!("p{j}_Pa")));
-                head.extend(["kinetic_J", "potential_J", "dissipated_J", "input_J"].map(String::from));
+                head.extend(
+                    ["kinetic_J", "potential_J", "dissipated_J", "input_J"].map(String::from),
+                );
                 writeln!(s, "{}", head.join(","))?;
                 let mut sh = BufWriter::new(File::create(dir.join("shapes.csv"))?);
                 writeln!(sh, "t_s,shell,face,r_m,z_m")?;
@@ -220,7 +222,13 @@ impl Writer {
             for &a in nodes {
                 let x = self.nodes[a];
                 let u = state.displacement[a];
-                writeln!(sh, "{t:.9e},{},{face},{:.9e},{:.9e}", j + 1, x[0] + u[0], x[1] + u[1])?;
+                writeln!(
+                    sh,
+                    "{t:.9e},{},{face},{:.9e},{:.9e}",
+                    j + 1,
+                    x[0] + u[0],
+                    x[1] + u[1]
+                )?;
             }
         }
         sh.flush()
@@ -340,7 +348,10 @@ pub fn run(
     }
     if let Some(dir) = out {
         write_plots(&array, &writer.records, dir)?;
-        std::fs::write(dir.join("result.json"), serde_json::to_string_pretty(&outcome)?)?;
+        std::fs::write(
+            dir.join("result.json"),
+            serde_json::to_string_pretty(&outcome)?,
+        )?;
     }
     if json {
         println!(
@@ -357,7 +368,10 @@ pub fn run(
         }
     }
     if let Some(why) = &outcome.stopped {
-        bail!("the FE array stopped early at t = {:.6} s: {why}", outcome.t_reached);
+        bail!(
+            "the FE array stopped early at t = {:.6} s: {why}",
+            outcome.t_reached
+        );
     }
     Ok(())
 }
@@ -375,7 +389,10 @@ fn write_plots(array: &FeArray, records: &[Record], dir: &Path) -> Result<()> {
         "j + u_j / (2 H_d)",
     );
     for j in 0..array.params.n {
-        let y: Vec<f64> = records.iter().map(|r| j as f64 + r.u[j] / (2.0 * h)).collect();
+        let y: Vec<f64> = records
+            .iter()
+            .map(|r| j as f64 + r.u[j] / (2.0 * h))
+            .collect();
         poles.push(Series::line(format!("shell {}", j + 1), t.clone(), y).color(j));
     }
     plot::render(&poles, &dir.join("poles"))?;
