@@ -93,7 +93,7 @@ mod tests {
         let (p, v0) = (P_ATM, 5.7e-5);
         for dp in [-5e4, -1e3, 0.0, 2e3, 7e4] {
             let (psi, d1, d2) = complementary(p, v0, dp);
-            let h = 1e-3 * (p + dp);
+            let h = 1e-5 * (p + dp);
             let (pp, d1p, _) = complementary(p, v0, dp + h);
             let (pm, d1m, _) = complementary(p, v0, dp - h);
             assert_relative_eq!(
