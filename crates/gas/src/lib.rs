@@ -49,7 +49,7 @@ pub fn volume_at(p_atm: f64, v0: f64, dp: f64) -> f64 {
 pub fn complementary(p_atm: f64, v0: f64, dp: f64) -> (f64, f64, f64) {
     let s = p_atm + dp;
     (
-        -v0 * (dp - p_atm * (s / p_atm).ln()),
+        -v0 * (dp - p_atm * (dp / p_atm).ln_1p()),
         p_atm * v0 / s - v0,
         -p_atm * v0 / (s * s),
     )
@@ -96,11 +96,13 @@ mod tests {
             let h = 1e-5 * (p + dp);
             let (pp, d1p, _) = complementary(p, v0, dp + h);
             let (pm, d1m, _) = complementary(p, v0, dp - h);
+            // epsilon: the round-off of the difference, about
+            // V0 p_atm eps / h = 6e-16 m^3 at dp = 0
             assert_relative_eq!(
                 (pp - pm) / (2.0 * h),
                 d1,
                 max_relative = 1e-6,
-                epsilon = 1e-15
+                epsilon = 1e-14
             );
             assert_relative_eq!((d1p - d1m) / (2.0 * h), d2, max_relative = 1e-6);
             // inverse law, and the stationary value is E(V)
