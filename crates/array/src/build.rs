@@ -269,15 +269,7 @@ impl FeArray {
         let nn = single.mesh.nodes.len();
         let mut fixed_names = Vec::new();
         for j in 0..n {
-            for (set, comp) in [
-                (double_names::AXIS, 0),
-                (double_names::CLAMP_TOP, 0),
-                (double_names::CLAMP_TOP, 1),
-                (double_names::CLAMP_BOTTOM, 0),
-                (double_names::CLAMP_BOTTOM, 1),
-                (double_names::CLAMP_BOND, 0),
-                (double_names::CLAMP_BOND, 1),
-            ] {
+            for (set, comp) in double_names::FIXED {
                 fixed_names.push((format!("s{j}/{set}"), comp));
             }
         }

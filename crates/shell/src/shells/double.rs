@@ -77,6 +77,17 @@ pub mod double_names {
     pub const CAVITY: &str = "cavity";
     /// Curve: A's outer dome surface, foot `(R, +T)` to pole.
     pub const UPPER: &str = "upper";
+    /// The supports as `(node set, component)` pairs: `u_r = 0` on the
+    /// axis, the rim clamped (both plates and the bonded rim interface).
+    pub const FIXED: [(&str, usize); 7] = [
+        (AXIS, 0),
+        (CLAMP_TOP, 0),
+        (CLAMP_TOP, 1),
+        (CLAMP_BOTTOM, 0),
+        (CLAMP_BOTTOM, 1),
+        (CLAMP_BOND, 0),
+        (CLAMP_BOND, 1),
+    ];
 }
 
 /// Geometry, material and mesh of a double shell (SI units).
@@ -378,16 +389,12 @@ impl DoubleShell {
             curves,
             element_reference: Some(reference),
         };
-        let fixed = [
-            (double_names::AXIS, 0),
-            (double_names::CLAMP_TOP, 0),
-            (double_names::CLAMP_TOP, 1),
-            (double_names::CLAMP_BOTTOM, 0),
-            (double_names::CLAMP_BOTTOM, 1),
-            (double_names::CLAMP_BOND, 0),
-            (double_names::CLAMP_BOND, 1),
-        ];
-        let problem = Problem::new(mesh, params.material(), &fixed, double_names::CAVITY)?;
+        let problem = Problem::new(
+            mesh,
+            params.material(),
+            &double_names::FIXED,
+            double_names::CAVITY,
+        )?;
         let mut flat_state = problem.reference_state();
         for e in 0..n_e {
             let p = flat_a.element_pressure[e];

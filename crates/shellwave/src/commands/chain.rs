@@ -70,6 +70,8 @@ pub fn run(args: ChainArgs) -> Result<()> {
     let mut file = ScenarioFile::load(name)?;
     let before = format!("{file:?}");
     file.apply(&args.overrides)?;
+    // the description is the file's: say when the flags changed the case
+    let modified = format!("{file:?}") != before;
     match args.fe.model.as_str() {
         "reduced" => crate::commands::chain_fe::reject_fe_flags(&args.fe)?,
         "fe" => {
@@ -79,12 +81,11 @@ pub fn run(args: ChainArgs) -> Result<()> {
                 &args.fe,
                 args.json,
                 args.out.as_ref(),
+                modified,
             )
         }
         other => anyhow::bail!("--model {other}: expected reduced or fe"),
     }
-    // the description is the file's: say when the flags changed the case
-    let modified = format!("{file:?}") != before;
     let mut sc = file.build()?;
     sc.solver.energy = !args.no_energy;
     if args.out.is_some() && sc.solver.dt_out.is_none() {

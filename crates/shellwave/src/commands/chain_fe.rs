@@ -270,6 +270,7 @@ pub fn run(
     fe: &FeArgs,
     json: bool,
     out: Option<&PathBuf>,
+    modified: bool,
 ) -> Result<()> {
     reject_reduced_flags(overrides)?;
     if let Some(k) = &fe.kind {
@@ -362,7 +363,7 @@ pub fn run(
             })?
         );
     } else {
-        print_summary(file, &outcome);
+        print_summary(file, &outcome, modified);
         if let Some(dir) = out {
             println!("results written to {}", dir.display());
         }
@@ -405,10 +406,27 @@ fn write_plots(array: &FeArray, records: &[Record], dir: &Path) -> Result<()> {
     Ok(())
 }
 
-fn print_summary(file: &ScenarioFile, o: &Outcome) {
+/// What the study saw for its published array cases (spec 4; issue 18):
+/// shells switched of N.
+fn published(origin: &str) -> Option<(usize, usize)> {
+    if origin.contains("'n10-forward'") || origin.contains("'n10-backward'") {
+        Some((10, 10))
+    } else if origin.contains("'n12-forward'") {
+        Some((6, 12))
+    } else {
+        None
+    }
+}
+
+fn print_summary(file: &ScenarioFile, o: &Outcome, modified: bool) {
     println!(
-        "shellwave chain --model fe — {}",
-        file.description.as_deref().unwrap_or(&file.origin)
+        "shellwave chain --model fe — {}{}",
+        file.description.as_deref().unwrap_or(&file.origin),
+        if modified {
+            " (modified by the command-line flags)"
+        } else {
+            ""
+        }
     );
     println!(
         "  {} double shells as full FE shells ({} unknowns), rho {:.1} kg/m3 (shell {:.1} g, \
@@ -426,6 +444,14 @@ fn print_summary(file: &ScenarioFile, o: &Outcome) {
         o.shell_damping_ratio
     );
     println!("  switched: {} of {}", o.switched, o.n);
+    if let (Some((seen, n)), false) = (published(&file.origin), modified) {
+        if seen != o.switched {
+            println!(
+                "  the study: {seen} of {n} switched (experiment and its 1-DOF model); the FE \
+                 array disagrees (docs/fe-array.md)"
+            );
+        }
+    }
     println!("  shell   arrival (ms)   final u (mm)   largest swept volume (ml)");
     for j in 0..o.n {
         println!(
@@ -448,4 +474,20 @@ fn print_summary(file: &ScenarioFile, o: &Outcome) {
         "  {} time steps ({} rejected), {} Newton iterations, {:.1} s",
         o.time_steps, o.rejected_steps, o.newton_iterations, o.wall_s
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::published;
+
+    #[test]
+    fn the_published_cases_carry_the_studys_outcome() {
+        assert_eq!(published("built-in scenario 'n10-forward'"), Some((10, 10)));
+        assert_eq!(
+            published("built-in scenario 'n10-backward'"),
+            Some((10, 10))
+        );
+        assert_eq!(published("built-in scenario 'n12-forward'"), Some((6, 12)));
+        assert_eq!(published("my.toml"), None);
+    }
 }
