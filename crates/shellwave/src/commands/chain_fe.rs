@@ -273,6 +273,50 @@ pub fn run(
     modified: bool,
 ) -> Result<()> {
     reject_reduced_flags(overrides)?;
+    let (array, run) = build(file, fe, !json)?;
+    let mut writer = Writer::new(
+        &array,
+        run.t_end,
+        out.map(|p| p.as_path()),
+        !json && std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    )?;
+    let outcome = simulate(&array, &run, &mut writer)?;
+    if let Some(b) = &writer.bar {
+        b.finish_and_clear();
+    }
+    if let Some(dir) = out {
+        write_plots(&array, &writer.records, dir)?;
+        std::fs::write(
+            dir.join("result.json"),
+            serde_json::to_string_pretty(&outcome)?,
+        )?;
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string(&FeJson {
+                scenario: &file.origin,
+                outcome: &outcome,
+            })?
+        );
+    } else {
+        print_summary(file, &outcome, modified);
+        if let Some(dir) = out {
+            println!("results written to {}", dir.display());
+        }
+    }
+    if let Some(why) = &outcome.stopped {
+        bail!(
+            "the FE array stopped early at t = {:.6} s: {why}",
+            outcome.t_reached
+        );
+    }
+    Ok(())
+}
+
+/// The FE array and its run for the scenario `file` and the FE flags (the
+/// chain's flags already applied to `file`); `verbose` says what it builds.
+pub fn build(file: &ScenarioFile, fe: &FeArgs, verbose: bool) -> Result<(FeArray, RunParams)> {
     if let Some(k) = &fe.kind {
         if k != "double" {
             bail!("--kind {k}: the FE array holds double shells only so far (--kind double)");
@@ -316,7 +360,7 @@ pub fn run(
     };
     params.validate()?;
     let newton = shell::solver::NewtonParams::default();
-    if !json {
+    if verbose {
         eprintln!("building {} double shells ...", params.n);
     }
     let array = FeArray::build(params, &newton)?;
@@ -337,44 +381,7 @@ pub fn run(
     if run.damping.stiffness < 0.0 || !run.damping.stiffness.is_finite() {
         bail!("--beta-k = {} must not be negative", run.damping.stiffness);
     }
-    let mut writer = Writer::new(
-        &array,
-        run.t_end,
-        out.map(|p| p.as_path()),
-        !json && std::io::IsTerminal::is_terminal(&std::io::stderr()),
-    )?;
-    let outcome = simulate(&array, &run, &mut writer)?;
-    if let Some(b) = &writer.bar {
-        b.finish_and_clear();
-    }
-    if let Some(dir) = out {
-        write_plots(&array, &writer.records, dir)?;
-        std::fs::write(
-            dir.join("result.json"),
-            serde_json::to_string_pretty(&outcome)?,
-        )?;
-    }
-    if json {
-        println!(
-            "{}",
-            serde_json::to_string(&FeJson {
-                scenario: &file.origin,
-                outcome: &outcome,
-            })?
-        );
-    } else {
-        print_summary(file, &outcome, modified);
-        if let Some(dir) = out {
-            println!("results written to {}", dir.display());
-        }
-    }
-    if let Some(why) = &outcome.stopped {
-        bail!(
-            "the FE array stopped early at t = {:.6} s: {why}",
-            outcome.t_reached
-        );
-    }
-    Ok(())
+    Ok((array, run))
 }
 
 fn write_plots(array: &FeArray, records: &[Record], dir: &Path) -> Result<()> {

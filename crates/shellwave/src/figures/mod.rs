@@ -7,6 +7,7 @@
 pub mod chain;
 pub mod detail;
 pub mod double;
+pub mod fe_array;
 pub mod shell;
 pub mod shell_maps;
 pub mod theory;
@@ -82,6 +83,10 @@ pub const FIGURES: &[(&str, &str)] = &[
     (
         "fig14",
         "u_pole,j(t) of the 12 + 1 array with a charged tunable shell between 6 and 7, launched from either end, against the 12-shell array",
+    ),
+    (
+        "fe-array",
+        "the array resolved by finite elements against the 1-DOF chain: N = 10 tanh drive and 10 psi pulse, pole histories side by side, switched counts and arrivals",
     ),
 ];
 
@@ -457,6 +462,7 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
         "fig7" => made.extend(tunable::fig7(out, detail)?),
         "fig6-double" => made.extend(double::fig6_double(out, detail)?),
         "fig14" => made.extend(chain::fig14(out)?),
+        "fe-array" => made.extend(fe_array::fe_array(out, detail)?),
         "fig13" => {
             let rec = out.join("records");
             let spec = "builtin:paper-standin";
