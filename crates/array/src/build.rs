@@ -1,10 +1,15 @@
-//! The FE array as one [`Problem`]: N glued double shells (spec 1.2), each
-//! a full FE shell with its rim clamped, side by side along the tube axis
+//! The FE array as one [`Problem`]: N shells, glued double shells (spec
+//! 1.2) by default or single shells, each a full FE shell with its rim
+//! held as the shell crate holds it, side by side along the tube axis
 //! (`x` = each shell's `z`), and the air between them as [`GasChamber`]s.
+//! Any shell the crate builds can sit in the array through a
+//! [`Template`]: its problem, its two stable states, its pole cap and its
+//! two faces.
 //!
-//! Orientation (spec 4): every shell starts in its down state (pole at
-//! `-H_d`, pointing to `-x`; `u = 0`) and switches to the up state
-//! (`u = 2 H_d`). Shells `j = 0..N` (0-based here, 1-based in messages);
+//! Orientation (spec 4): every shell starts in its down state (`u = 0`;
+//! the double shell's pole at `-H_d`, pointing to `-x`; the single shell
+//! inverted) and switches to the up state (`u = 2 H_d`; the single shell
+//! as made, its cavity below). Shells `j = 0..N` (0-based here, 1-based in messages);
 //! tube `j = 0..=N` lies below shell `j` and above shell `j - 1`: tube 0
 //! is the inlet, tube N the outlet. A shell's lower face (`cavity`)
 //! bounds the tube below it, its upper face (`upper`) the tube above it;
@@ -23,10 +28,11 @@
 use chain::{Direction, Excitation, Outlet};
 use shell::assembly::{Control, GasChamber};
 use shell::dynamics::reference_volume;
+use shell::mesh::shell::names;
 use shell::mesh::Mesh;
 use shell::shells::double::{double_names, DoubleShell, DoubleShellParams};
 use shell::solver::NewtonParams;
-use shell::{NeoHookean, Problem, State};
+use shell::{NeoHookean, Problem, SingleShell, SingleShellParams, State};
 
 use crate::error::ArrayError;
 
@@ -36,7 +42,7 @@ pub struct ArrayParams {
     /// Number of shells (>= 1).
     pub n: usize,
     /// Every shell.
-    pub shell: DoubleShellParams,
+    pub shell: ArrayShell,
     /// Tube length `L_t` between neighbouring shells (m).
     pub tube_length: f64,
     /// Tube radius `R` (m): `V0 = pi R^2 L_t`.
@@ -69,7 +75,7 @@ impl Default for ArrayParams {
     fn default() -> Self {
         Self {
             n: 10,
-            shell: DoubleShellParams::default(),
+            shell: ArrayShell::default(),
             tube_length: 28e-3,
             tube_radius: 25.4e-3,
             p_atm: gas::P_ATM,
@@ -86,6 +92,121 @@ impl Default for ArrayParams {
         }
     }
 }
+
+/// The shell every place of the array holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ArrayShell {
+    /// The glued double shell (the study's array).
+    Double(DoubleShellParams),
+    /// A single shell, rim as its support says.
+    Single(SingleShellParams),
+}
+
+impl Default for ArrayShell {
+    fn default() -> Self {
+        Self::Double(DoubleShellParams::default())
+    }
+}
+
+impl ArrayShell {
+    /// `"double"` or `"single"`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Double(_) => "double",
+            Self::Single(_) => "single",
+        }
+    }
+}
+
+/// One shell as the array needs it: built once, replicated N times.
+#[derive(Debug, Clone)]
+pub struct Template {
+    /// The shell alone, its supports fixed (any control).
+    pub problem: Problem<NeoHookean>,
+    /// The state it starts a forward wave in (`u = 0`).
+    pub down: State,
+    /// The other stable state (`u = 2 H_d`).
+    pub up: State,
+    /// Pole-cap nodes and weights: the pole coordinate `sum w u_z`.
+    pub pole_nodes: Vec<usize>,
+    /// Their weights (summing to one).
+    pub pole_weights: Vec<f64>,
+    /// Node set and surface curve of the pole cap (the prescribed motion).
+    pub pole_cap: (&'static str, &'static str),
+    /// Curve of the face toward the tube below (foot to pole).
+    pub lower_face: &'static str,
+    /// Curve of the face toward the tube above (foot to pole).
+    pub upper_face: &'static str,
+    /// Thickness of the clamped rim (m).
+    pub rim_thickness: f64,
+}
+
+impl Template {
+    /// The template of `shell`.
+    pub fn new(shell: &ArrayShell, newton: &NewtonParams) -> Result<Self, ArrayError> {
+        match shell {
+            ArrayShell::Double(params) => {
+                let mut one = DoubleShell::with_newton(*params, newton)?;
+                let (up, down, _) = one.stable_states(newton)?;
+                let (pn, pw) = one.pole_cap();
+                Ok(Self {
+                    pole_nodes: pn.to_vec(),
+                    pole_weights: pw.to_vec(),
+                    problem: one.problem,
+                    down,
+                    up,
+                    pole_cap: (double_names::POLE_CAP, double_names::BOND_CURVE),
+                    lower_face: double_names::CAVITY,
+                    upper_face: double_names::UPPER,
+                    rim_thickness: 2.0 * params.profile.thickness,
+                })
+            }
+            ArrayShell::Single(params) => {
+                let one = SingleShell::new(*params)?;
+                let analysis = shell::AnalysisParams {
+                    newton: *newton,
+                    ..shell::AnalysisParams::default()
+                };
+                let search = shell::analysis::find_inverted_state(&one, &analysis);
+                let down = search.state.ok_or_else(|| {
+                    ArrayError::Input(format!(
+                        "this single shell has no inverted state to start from ({:?}): it is \
+                         not bistable",
+                        search.verdict
+                    ))
+                })?;
+                let pole = one.pole_problem()?;
+                let Control::MeanDisplacement { nodes, weights, .. } = pole.control() else {
+                    return Err(ArrayError::Input("the single shell has no pole cap".into()));
+                };
+                Ok(Self {
+                    pole_nodes: nodes.clone(),
+                    pole_weights: weights.clone(),
+                    up: one.problem.reference_state(),
+                    problem: one.problem,
+                    down,
+                    pole_cap: (names::POLE_CAP, names::CAVITY),
+                    lower_face: names::CAVITY,
+                    upper_face: names::OUTER_SURFACE,
+                    rim_thickness: params.profile.thickness,
+                })
+            }
+        }
+    }
+
+    /// The pole coordinate `sum w u_z` of `state`.
+    pub fn pole(&self, state: &State) -> f64 {
+        self.pole_nodes
+            .iter()
+            .zip(&self.pole_weights)
+            .map(|(&a, &w)| w * state.displacement[a][1])
+            .sum()
+    }
+}
+
+/// Node sets of the template's fixed dofs (component 0 and 1).
+const FIXED_R: &str = "array_fixed_r";
+const FIXED_Z: &str = "array_fixed_z";
 
 /// One shell's place in the array problem.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,8 +249,11 @@ pub struct FeArray {
     pub shells: Vec<ShellSlot>,
     /// Each tube `0..=N`.
     pub tubes: Vec<Tube>,
-    /// Half travel `H_d` of one shell (m): `u = pole height + H_d`.
+    /// Half travel `H_d` of one shell (m): half the distance between the
+    /// pole coordinates of its two states.
     pub half_travel: f64,
+    /// The pole coordinate of the down state (m): `u = pole - pole_down`.
+    pub pole_down: f64,
     /// Density (kg/m^3).
     pub density: f64,
     /// Mass of one whole shell (kg).
@@ -198,8 +322,8 @@ impl ArrayParams {
 }
 
 /// The array mesh: `n` copies of `one`, names prefixed `s{j}/`, and each
-/// upper face also reversed (`s{j}/upper_rev`, volume `-V_upper`).
-fn replicate(one: &Mesh, n: usize) -> Mesh {
+/// upper face `upper` also reversed (`s{j}/upper_rev`, volume `-V_upper`).
+fn replicate(one: &Mesh, upper: &str, n: usize) -> Mesh {
     let nn = one.nodes.len();
     let mut m = Mesh {
         nodes: Vec::with_capacity(n * nn),
@@ -229,7 +353,7 @@ fn replicate(one: &Mesh, n: usize) -> Mesh {
             );
         }
         let rev: Vec<[usize; 3]> = one
-            .curve(double_names::UPPER)
+            .curve(upper)
             .iter()
             .rev()
             .map(|seg| [seg[2] + off, seg[1] + off, seg[0] + off])
@@ -244,9 +368,10 @@ impl FeArray {
     /// states found), replicated `n` times, with its tubes and drive.
     pub fn build(params: ArrayParams, newton: &NewtonParams) -> Result<Self, ArrayError> {
         params.validate()?;
-        let mut one = DoubleShell::with_newton(params.shell, newton)?;
-        let (up, down, _) = one.stable_states(newton)?;
-        let half_travel = one.half_travel();
+        let one = Template::new(&params.shell, newton)?;
+        let (up, down) = (&one.up, &one.down);
+        let (pole_down, pole_up) = (one.pole(down), one.pole(up));
+        let half_travel = 0.5 * (pole_up - pole_down);
         let n = params.n;
         let single = &one.problem;
         let vol = reference_volume(&single.mesh)?;
@@ -254,9 +379,9 @@ impl FeArray {
         let shell_mass = density * vol;
         let alone = single.clone().with_pressure_control();
         let start_one = if params.direction == Direction::Backward {
-            &up
+            up
         } else {
-            &down
+            down
         };
         let shell_omega = shell::dynamics::lowest_mode(
             &alone,
@@ -265,11 +390,19 @@ impl FeArray {
             &shell::dynamics::MassMatrix::consistent(&alone, density)?,
         )?
         .omega();
-        let mesh = replicate(&single.mesh, n);
+        // the template's supports as two node sets, replicated with it
+        let mut template_mesh = single.mesh.clone();
+        for (name, comp) in [(FIXED_R, 0), (FIXED_Z, 1)] {
+            let set = (0..template_mesh.nodes.len())
+                .filter(|&a| single.equation(a, comp).is_none())
+                .collect();
+            template_mesh.node_sets.insert(name.to_string(), set);
+        }
+        let mesh = replicate(&template_mesh, one.upper_face, n);
         let nn = single.mesh.nodes.len();
         let mut fixed_names = Vec::new();
         for j in 0..n {
-            for (set, comp) in double_names::FIXED {
+            for (set, comp) in [(FIXED_R, 0), (FIXED_Z, 1)] {
                 fixed_names.push((format!("s{j}/{set}"), comp));
             }
         }
@@ -280,11 +413,11 @@ impl FeArray {
         let cavity_curve = if backward {
             format!("s{driven_shell}/upper_rev")
         } else {
-            format!("s{driven_shell}/{}", double_names::CAVITY)
+            format!("s{driven_shell}/{}", one.lower_face)
         };
         let mut problem = Problem::new(mesh, single.material, &fixed, &cavity_curve)?;
         // the start state: every shell down (forward) or up (backward)
-        let start = if backward { &up } else { &down };
+        let start = if backward { up } else { down };
         let mut initial = problem.reference_state();
         for j in 0..n {
             for a in 0..nn {
@@ -295,14 +428,13 @@ impl FeArray {
                 initial.element_pressure[j * ne + e] = start.element_pressure[e];
             }
         }
-        let (pn, pw) = one.pole_cap();
         let shells: Vec<ShellSlot> = (0..n)
             .map(|j| ShellSlot {
                 node_offset: j * nn,
-                pole_nodes: pn.iter().map(|a| a + j * nn).collect(),
-                pole_weights: pw.to_vec(),
-                lower_face: format!("s{j}/{}", double_names::CAVITY),
-                upper_face: format!("s{j}/{}", double_names::UPPER),
+                pole_nodes: one.pole_nodes.iter().map(|a| a + j * nn).collect(),
+                pole_weights: one.pole_weights.clone(),
+                lower_face: format!("s{j}/{}", one.lower_face),
+                upper_face: format!("s{j}/{}", one.upper_face),
             })
             .collect();
         // the tubes
@@ -349,8 +481,8 @@ impl FeArray {
             Excitation::Tanh { .. } => {
                 prescribed = Some(driven_shell);
                 problem.with_surface_mean_displacement_control(
-                    &format!("s{driven_shell}/{}", double_names::POLE_CAP),
-                    &format!("s{driven_shell}/{}", double_names::BOND_CURVE),
+                    &format!("s{driven_shell}/{}", one.pole_cap.0),
+                    &format!("s{driven_shell}/{}", one.pole_cap.1),
                     1,
                 )?
             }
@@ -361,13 +493,14 @@ impl FeArray {
             }
         }
         Ok(Self {
-            rim_thickness: 2.0 * params.shell.profile.thickness,
+            rim_thickness: one.rim_thickness,
             params,
             problem,
             initial,
             shells,
             tubes,
             half_travel,
+            pole_down,
             density,
             shell_mass,
             tube_volume: v0,
@@ -376,7 +509,9 @@ impl FeArray {
         })
     }
 
-    /// Pole height of shell `j` above its flat configuration (m).
+    /// Pole coordinate of shell `j`, `sum w u_z` over its pole cap (m): the
+    /// double shell's pole height above its flat configuration, the single
+    /// shell's pole displacement from its natural state.
     pub fn pole_height(&self, j: usize, state: &State) -> f64 {
         let s = &self.shells[j];
         s.pole_nodes
@@ -389,7 +524,13 @@ impl FeArray {
     /// The chain's coordinate of shell `j`: `u = 0` in the down state,
     /// `2 H_d` in the up state (m).
     pub fn u(&self, j: usize, state: &State) -> f64 {
-        self.pole_height(j, state) + self.half_travel
+        self.pole_height(j, state) - self.pole_down
+    }
+
+    /// Shell `j`'s pole coordinate from the midpoint between its two
+    /// states (m): its sign says which state's side the pole is on.
+    pub fn from_midpoint(&self, j: usize, state: &State) -> f64 {
+        self.u(j, state) - self.half_travel
     }
 
     /// Volume shell `j` has swept since `initial` (m^3): the mean of what

@@ -12,6 +12,6 @@ pub mod build;
 pub mod error;
 pub mod run;
 
-pub use build::{ArrayParams, FeArray, Tube};
+pub use build::{ArrayParams, ArrayShell, FeArray, Template, Tube};
 pub use error::ArrayError;
 pub use run::{simulate, Ledger, Observer, Outcome, Record, RunParams, Silent};

@@ -142,6 +142,9 @@ pub struct Outcome {
     pub model: String,
     /// Number of shells.
     pub n: usize,
+    /// `"double"` or `"single"`.
+    #[serde(default)]
+    pub kind: String,
     /// Shells in the other basin at the end (pole past its midpoint).
     pub switched: usize,
     /// First time each shell's `u` crossed `H_d` toward the other state
@@ -187,6 +190,8 @@ struct Drive {
     excitation: Excitation,
     sign: f64,
     half_travel: f64,
+    /// Pole coordinate of the midpoint between the two states (m).
+    midpoint: f64,
 }
 
 impl Drive {
@@ -203,7 +208,9 @@ impl Drive {
                     0.0
                 }
             }
-            Excitation::Tanh { f, t0 } => self.sign * self.half_travel * (f * (t - t0)).tanh(),
+            Excitation::Tanh { f, t0 } => {
+                self.midpoint + self.sign * self.half_travel * (f * (t - t0)).tanh()
+            }
             Excitation::None => 0.0,
         }
     }
@@ -257,6 +264,7 @@ pub fn simulate(
         excitation: array.params.excitation,
         sign: if backward { -1.0 } else { 1.0 },
         half_travel: array.half_travel,
+        midpoint: array.pole_down + array.half_travel,
     };
     let mass = MassMatrix::consistent(p, array.density)?;
     let moving_mass = mass.axial_mass(p) / n as f64;
@@ -276,7 +284,7 @@ pub fn simulate(
     let mut max_input: f64 = 0.0;
     let mut max_residual: f64 = 0.0;
     let sign0: Vec<f64> = (0..n)
-        .map(|j| array.pole_height(j, &motion.state).signum())
+        .map(|j| array.from_midpoint(j, &motion.state).signum())
         .collect();
     let mut arrivals: Vec<Option<f64>> = vec![None; n];
     if let (Some(k), Excitation::Tanh { t0, .. }) = (array.prescribed, array.params.excitation) {
@@ -296,7 +304,7 @@ pub fn simulate(
         ledger,
         h,
     };
-    let past = |j: usize, s: &State| array.pole_height(j, s) * sign0[j] < 0.0;
+    let past = |j: usize, s: &State| array.from_midpoint(j, s) * sign0[j] < 0.0;
     let count = |s: &State| (0..n).filter(|&j| past(j, s)).count();
     let mut stopped = observer
         .record(&record(&motion, ledger, 0.0), &motion.state, 0)
@@ -347,8 +355,8 @@ pub fn simulate(
                 continue;
             }
             let (a, b) = (
-                array.pole_height(j, &motion.state) * sign0[j],
-                array.pole_height(j, &step.motion.state) * sign0[j],
+                array.from_midpoint(j, &motion.state) * sign0[j],
+                array.from_midpoint(j, &step.motion.state) * sign0[j],
             );
             if a > 0.0 && b <= 0.0 {
                 *arrival = Some(motion.time + (step.motion.time - motion.time) * a / (a - b));
@@ -411,6 +419,7 @@ pub fn simulate(
     Ok(Outcome {
         model: "fe".into(),
         n,
+        kind: array.params.shell.kind().into(),
         switched: count(&motion.state),
         arrival_times_s: arrivals,
         velocity_shells_per_s: velocity,

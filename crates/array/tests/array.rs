@@ -3,22 +3,33 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use array::{simulate, ArrayParams, FeArray, Outcome, RunParams, Silent};
+use array::{simulate, ArrayParams, ArrayShell, FeArray, Outcome, RunParams, Silent};
 use chain::{Direction, Excitation, Outlet};
 use shell::dynamics::{Integrator, MassMatrix};
 use shell::mesh::shell::ShellMeshParams;
 
-fn coarse(n: usize) -> ArrayParams {
-    let mut p = ArrayParams {
-        n,
-        ..ArrayParams::default()
-    };
-    p.shell.mesh = ShellMeshParams {
+/// `base` coarsened to 16 x 2.
+fn coarsened(base: ShellMeshParams) -> ShellMeshParams {
+    ShellMeshParams {
         n_along: 16,
         n_through: 2,
-        ..p.shell.mesh
-    };
-    p
+        ..base
+    }
+}
+
+/// The double shell of the array on the coarse mesh.
+fn coarse_double() -> shell::shells::DoubleShellParams {
+    let mut d = shell::shells::DoubleShellParams::default();
+    d.mesh = coarsened(d.mesh);
+    d
+}
+
+fn coarse(n: usize) -> ArrayParams {
+    ArrayParams {
+        n,
+        shell: ArrayShell::Double(coarse_double()),
+        ..ArrayParams::default()
+    }
 }
 
 fn tanh() -> Excitation {
@@ -141,7 +152,7 @@ fn one_shell_between_endless_tubes_is_the_shell_alone() {
     let (a, o) = run_fixed(params.clone(), t_end, FIXED_STEP);
     assert!(o.stopped.is_none());
     // the shell alone: the same double shell, its cavity under the step
-    let mut one = shell::shells::DoubleShell::new(params.shell).unwrap();
+    let mut one = shell::shells::DoubleShell::new(coarse_double()).unwrap();
     let (_, down, _) = one.stable_states(&Default::default()).unwrap();
     let p = one.problem.clone().with_pressure_control();
     let mass = MassMatrix::consistent(&p, a.density).unwrap();
@@ -222,4 +233,43 @@ fn shells_that_touch_stop_the_run_with_their_names() {
     let why = o.stopped.expect("stopped");
     assert!(why.contains("shells 1 and 2 touch"), "{why}");
     assert!(o.t_reached < 0.2);
+}
+
+#[test]
+fn single_shells_sit_in_the_array() {
+    // two fabricated single shells (16 x 2), inverted at the start, the
+    // first driven back to its natural state: the second follows (the
+    // inverted state lies U_r above the natural one, behind a barrier of
+    // U_b - U_r), and each sweeps the volume between its two states
+    let mut single = shell::SingleShellParams::default();
+    single.mesh = coarsened(single.mesh);
+    let params = ArrayParams {
+        n: 2,
+        shell: ArrayShell::Single(single),
+        excitation: tanh(),
+        ..ArrayParams::default()
+    };
+    let (a, o) = run(params, 0.3);
+    eprintln!(
+        "single shells: H_d {:.3} mm, switched {}, arrivals {:?}, final u {:?} mm, swept {:?} \
+         ml, balance {:.2e}",
+        a.half_travel * 1e3,
+        o.switched,
+        o.arrival_times_s,
+        o.shells
+            .iter()
+            .map(|s| s.final_u_m * 1e3)
+            .collect::<Vec<_>>(),
+        o.shells
+            .iter()
+            .map(|s| s.max_swept_volume_m3 * 1e6)
+            .collect::<Vec<_>>(),
+        o.energy.balance_error
+    );
+    assert!(o.stopped.is_none());
+    assert_eq!(o.switched, 2);
+    assert!(o.arrival_times_s.iter().all(|t| t.is_some()));
+    for s in &o.shells {
+        assert!((s.final_u_m / (2.0 * a.half_travel) - 1.0).abs() < 0.02);
+    }
 }

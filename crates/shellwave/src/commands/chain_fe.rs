@@ -7,10 +7,10 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use array::{simulate, ArrayParams, FeArray, Observer, Outcome, Record, RunParams};
+use array::{simulate, ArrayParams, ArrayShell, FeArray, Observer, Outcome, Record, RunParams};
 use indicatif::{ProgressBar, ProgressStyle};
 use shell::shells::DoubleShellParams;
-use shell::State;
+use shell::{SingleShellParams, State};
 use units::Dimension;
 
 use crate::scenario::{Overrides, ScenarioFile};
@@ -22,7 +22,7 @@ pub struct FeArgs {
     /// full FE shell, integrated in time)
     #[arg(long, default_value = "reduced")]
     pub model: String,
-    /// fe: shell kind (double; single shells are not in the FE array yet)
+    /// fe: shell kind: double (default) | single
     #[arg(long)]
     pub kind: Option<String>,
     /// fe: dome height H of each half's inner meridian, e.g. 15mm
@@ -317,30 +317,42 @@ pub fn run(
 /// The FE array and its run for the scenario `file` and the FE flags (the
 /// chain's flags already applied to `file`); `verbose` says what it builds.
 pub fn build(file: &ScenarioFile, fe: &FeArgs, verbose: bool) -> Result<(FeArray, RunParams)> {
-    if let Some(k) = &fe.kind {
-        if k != "double" {
-            bail!("--kind {k}: the FE array holds double shells only so far (--kind double)");
-        }
-    }
     let sc = file.build()?;
     let first = sc
         .shells
         .first()
         .ok_or_else(|| anyhow::anyhow!("the scenario has no shells"))?;
-    let mut shell = DoubleShellParams::default();
-    if let Some(h) = &fe.h {
-        shell.profile.height = quantity(h, Dimension::Length, "h")?;
-    }
-    if let Some(t) = &fe.t {
-        shell.profile.thickness = quantity(t, Dimension::Length, "t")?;
-    }
-    if let Some(m) = &fe.mesh {
-        let g = shell.mesh.grading;
-        shell.mesh = crate::commands::shell::parse_mesh(m)?;
-        if m.split(',').count() < 3 {
-            shell.mesh.grading = g;
+    let profile_and_mesh = |profile: &mut shell::ShellProfile,
+                            mesh: &mut shell::mesh::shell::ShellMeshParams|
+     -> Result<()> {
+        if let Some(h) = &fe.h {
+            profile.height = quantity(h, Dimension::Length, "h")?;
         }
-    }
+        if let Some(t) = &fe.t {
+            profile.thickness = quantity(t, Dimension::Length, "t")?;
+        }
+        if let Some(m) = &fe.mesh {
+            let g = mesh.grading;
+            *mesh = crate::commands::shell::parse_mesh(m)?;
+            if m.split(',').count() < 3 {
+                mesh.grading = g;
+            }
+        }
+        Ok(())
+    };
+    let shell = match fe.kind.as_deref().unwrap_or("double") {
+        "double" => {
+            let mut p = DoubleShellParams::default();
+            profile_and_mesh(&mut p.profile, &mut p.mesh)?;
+            ArrayShell::Double(p)
+        }
+        "single" => {
+            let mut p = SingleShellParams::default();
+            profile_and_mesh(&mut p.profile, &mut p.mesh)?;
+            ArrayShell::Single(p)
+        }
+        k => bail!("--kind {k}: expected double or single"),
+    };
     let params = ArrayParams {
         n: sc.shells.len(),
         shell,
@@ -361,7 +373,7 @@ pub fn build(file: &ScenarioFile, fe: &FeArgs, verbose: bool) -> Result<(FeArray
     params.validate()?;
     let newton = shell::solver::NewtonParams::default();
     if verbose {
-        eprintln!("building {} double shells ...", params.n);
+        eprintln!("building {} {} shells ...", params.n, params.shell.kind());
     }
     let array = FeArray::build(params, &newton)?;
     let mut run = RunParams::study(&array, sc.solver.t_end);
@@ -436,9 +448,10 @@ fn print_summary(file: &ScenarioFile, o: &Outcome, modified: bool) {
         }
     );
     println!(
-        "  {} double shells as full FE shells ({} unknowns), rho {:.1} kg/m3 (shell {:.1} g, \
+        "  {} {} shells as full FE shells ({} unknowns), rho {:.1} kg/m3 (shell {:.1} g, \
          {:.1} g moving), H_d {:.3} mm",
         o.n,
+        o.kind,
         o.dofs,
         o.density_kg_m3,
         o.shell_mass_kg * 1e3,
