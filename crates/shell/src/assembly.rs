@@ -958,11 +958,35 @@ impl<M: Material> Problem<M> {
         target: f64,
         with_tangent: bool,
     ) -> Result<Evaluation, ShellError> {
+        self.evaluate_reserving(state, target, with_tangent, 0)
+    }
+
+    /// [`Self::evaluate`] with room in the tangent for `extra` more
+    /// triplets (the time step's mass and damping), so that adding them
+    /// does not reallocate and copy it.
+    pub(crate) fn evaluate_reserving(
+        &self,
+        state: &State,
+        target: f64,
+        with_tangent: bool,
+        extra: usize,
+    ) -> Result<Evaluation, ShellError> {
         let n = self.unknowns();
         let mut g = vec![0.0; n];
         let per_element = DISPLACEMENT_DOFS * (DISPLACEMENT_DOFS + 2 * PRESSURE_DOFS);
-        let capacity =
-            per_element * self.mesh.elements.len() + 38 * self.mesh.curve(&self.cavity_curve).len();
+        let chamber_faces: usize = self
+            .chambers
+            .iter()
+            .map(|c| {
+                c.faces
+                    .iter()
+                    .map(|(f, _)| self.mesh.curve(f).len())
+                    .sum::<usize>()
+            })
+            .sum();
+        let capacity = per_element * self.mesh.elements.len()
+            + 38 * (self.mesh.curve(&self.cavity_curve).len() + chamber_faces)
+            + extra;
         let mut k = with_tangent.then(|| Tangent::with_capacity(n, capacity));
         let mut energy = 0.0;
         let pressure_control = self.control == Control::Pressure;

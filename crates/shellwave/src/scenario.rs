@@ -197,7 +197,9 @@ impl ScenarioFile {
     /// A path to a file, or the stem of a built-in scenario.
     pub fn load(name_or_path: &str) -> Result<Self> {
         let p = Path::new(name_or_path);
-        if p.exists() {
+        // a folder of that name (an --out of an earlier run) does not
+        // hide the built-in scenario
+        if p.is_file() {
             let text = std::fs::read_to_string(p)
                 .with_context(|| format!("cannot read scenario file {}", p.display()))?;
             let mut f = Self::parse(&text, &p.display().to_string())?;

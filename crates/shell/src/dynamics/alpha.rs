@@ -198,10 +198,16 @@ impl<M: Material> TimeStep<'_, M> {
 
 impl<M: Material> NonlinearSystem for TimeStep<'_, M> {
     fn evaluate(&self, state: &State, with_tangent: bool) -> Result<Evaluation, ShellError> {
-        let mut ev = self.problem.evaluate(state, self.target, with_tangent)?;
+        let it = self.integrator;
+        let extra = it.mass.matrix.triplets.values.len()
+            + it.stiffness_block
+                .as_ref()
+                .map_or(0, |k0| k0.triplets.values.len());
+        let mut ev = self
+            .problem
+            .evaluate_reserving(state, self.target, with_tangent, extra)?;
         let u = self.problem.free_displacement_vector(state);
         let (_, ud, v) = self.kinematics(&u);
-        let it = self.integrator;
         let inertia = it.mass.apply(&ud);
         let damping = it.damping_force(&v);
         for (i, g) in ev.residual.iter_mut().take(u.len()).enumerate() {
