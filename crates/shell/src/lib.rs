@@ -23,6 +23,7 @@ pub mod continuation;
 pub mod dynamics;
 pub mod element;
 pub mod error;
+pub mod harmonics;
 pub mod material;
 pub mod mesh;
 pub mod profile;

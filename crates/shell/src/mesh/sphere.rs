@@ -12,7 +12,8 @@ use crate::error::ShellError;
 /// Quarter-annulus mesh with `n_radial` x `n_angular` Q9 elements.
 ///
 /// Node sets: `"axis"` (R = 0), `"symmetry"` (Z = 0), `"inner"`, `"outer"`.
-/// Curve `"inner"`: the inner surface from the equator to the pole.
+/// Curves `"inner"` and `"outer"`: the two surfaces from the equator to the
+/// pole (a pressure on `"outer"` acts on the outer surface).
 pub fn spherical_shell_quarter(
     inner: f64,
     outer: f64,
@@ -64,6 +65,18 @@ pub fn spherical_shell_quarter(
         "inner".into(),
         (0..n_angular)
             .map(|k| [id(0, 2 * k), id(0, 2 * k + 1), id(0, 2 * k + 2)])
+            .collect(),
+    );
+    curves.insert(
+        "outer".into(),
+        (0..n_angular)
+            .map(|k| {
+                [
+                    id(ni - 1, 2 * k),
+                    id(ni - 1, 2 * k + 1),
+                    id(ni - 1, 2 * k + 2),
+                ]
+            })
             .collect(),
     );
     Ok(Mesh {

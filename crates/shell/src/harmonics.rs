@@ -1,0 +1,263 @@
+//! Stability of axisymmetric states against non-axisymmetric modes
+//! (issue 19): the harmonic-`n` tangent `K_n` of a [`Problem`] at an
+//! axisymmetric state, and its inertia.
+//!
+//! Harmonic `n >= 1` perturbs every node by `(a cos, b cos, c sin)(n theta)`
+//! on `(e_r, e_z, e_theta)` and every element pressure by `q cos(n theta)`
+//! ([`crate::element::harmonic`]). `K_n` holds
+//! * the elements' mixed tangent (dilatation penalty included);
+//! * the follower pressure of the cavity (`-P d^2V`, `P` the prescribed or
+//!   the multiplier pressure), of every sealed cavity and of every gas
+//!   chamber (their pressures at the state: for `n >= 1` the first
+//!   variation of a volume vanishes, so Boyle's stiffness and the volume
+//!   constraint act at `n = 0` only, and so does the pole-cap control);
+//! * a base contact's penalty on `b` where the node is in contact.
+//!
+//! Supports: a dof held in the axisymmetric problem is held here (`a` with
+//! `u_r`, `b` with `u_z`), and `c` with `u_r` (a clamp holds the hoop
+//! direction too). On the axis a harmonic field is regular only if `n = 1`
+//! with `b = 0` and `c = -a` (a lateral translation of the axis point), and
+//! for `n >= 2` if it vanishes there.
+//!
+//! The unknowns are the free harmonic dofs and the element pressures; the
+//! pressures are `3 n_e` Lagrange multipliers of the element
+//! incompressibility, so the displacement-space inertia is the KKT
+//! inertia less `3 n_e` on each side (Sylvester; sparse LBLT). `n = 0` is
+//! the axisymmetric tangent of [`Problem::evaluate`] and its classification
+//! in [`crate::stability`].
+//!
+//! Surface and plate contacts (the tunable shell) are not in `K_n` yet: a
+//! problem with them is refused.
+
+use crate::assembly::{Control, Problem, State, Tangent};
+use crate::cavity::segment_volume_harmonic;
+use crate::element::harmonic::{harmonic_tangent as element_tangent, theta_weight, HARMONIC_DOFS};
+use crate::element::q9p1::PRESSURE_DOFS;
+use crate::error::ShellError;
+use crate::material::Material;
+use crate::solver::ldlt::SparseLblt;
+use crate::stability::Inertia;
+
+/// Where a harmonic dof goes: an equation and a coefficient.
+type Slot = Option<(usize, f64)>;
+
+/// The harmonic-`n` dof map of `problem`: `slots[3 node + k]`, and the
+/// number of free harmonic dofs.
+fn dof_map<M: Material>(problem: &Problem<M>, n: usize) -> (Vec<Slot>, usize) {
+    let nodes = problem.mesh.nodes.len();
+    let mut slots = vec![None; 3 * nodes];
+    let mut next = 0;
+    for node in 0..nodes {
+        let on_axis = problem.mesh.nodes[node][0] == 0.0;
+        let r_held = problem.equation(node, 0).is_none();
+        let z_held = problem.equation(node, 1).is_none();
+        if on_axis {
+            if n == 1 {
+                // a lateral translation of the axis point: c = -a, b = 0
+                slots[3 * node] = Some((next, 1.0));
+                slots[3 * node + 2] = Some((next, -1.0));
+                next += 1;
+            }
+            continue;
+        }
+        if !r_held {
+            slots[3 * node] = Some((next, 1.0));
+            next += 1;
+        }
+        if !z_held {
+            slots[3 * node + 1] = Some((next, 1.0));
+            next += 1;
+        }
+        if !r_held {
+            slots[3 * node + 2] = Some((next, 1.0));
+            next += 1;
+        }
+    }
+    (slots, next)
+}
+
+/// The harmonic-`n` tangent of `problem` at the axisymmetric `state`
+/// (converged for `target`), `n >= 1`: the triplets over the free
+/// harmonic dofs followed by `3 n_e` element pressures, and the number of
+/// free harmonic dofs.
+pub fn harmonic_tangent<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+    n: usize,
+) -> Result<(Tangent, usize), ShellError> {
+    if n == 0 {
+        return Err(ShellError::InvalidInput(
+            "harmonic 0 is the axisymmetric tangent (Problem::evaluate)".into(),
+        ));
+    }
+    if !problem.surface_contacts().is_empty() || !problem.plate_contacts().is_empty() {
+        return Err(ShellError::InvalidInput(
+            "the harmonic tangents do not include surface or plate contacts yet".into(),
+        ));
+    }
+    let (slots, n_free) = dof_map(problem, n);
+    let mesh = &problem.mesh;
+    let n_e = mesh.elements.len();
+    let size = n_free + PRESSURE_DOFS * n_e;
+    let mut k = Tangent {
+        size,
+        rows: Vec::new(),
+        cols: Vec::new(),
+        values: Vec::new(),
+    };
+    let push = |k: &mut Tangent, i: usize, j: usize, v: f64| {
+        k.rows.push(i);
+        k.cols.push(j);
+        k.values.push(v);
+    };
+    for (e, conn) in mesh.elements.iter().enumerate() {
+        let xr = mesh.reference_coordinates(e);
+        let mut u = [[0.0; 2]; 9];
+        for (a, &node) in conn.iter().enumerate() {
+            u[a] = state.displacement[node];
+            if mesh.element_reference.is_some() {
+                for c in 0..2 {
+                    u[a][c] += mesh.nodes[node][c] - xr[a][c];
+                }
+            }
+        }
+        let out = element_tangent(&problem.material, &xr, &u, &state.element_pressure[e], n, e)?;
+        let sc = problem.element_scale(e);
+        let dofs: [Slot; HARMONIC_DOFS] = std::array::from_fn(|d| slots[3 * conn[d / 3] + d % 3]);
+        for (d1, s1) in dofs.iter().enumerate() {
+            let Some((i, ci)) = *s1 else { continue };
+            for (d2, s2) in dofs.iter().enumerate() {
+                if let Some((j, cj)) = *s2 {
+                    push(&mut k, i, j, sc * ci * cj * out.k_uu[d1][d2]);
+                }
+            }
+            for q in 0..PRESSURE_DOFS {
+                let pq = n_free + PRESSURE_DOFS * e + q;
+                let v = sc * ci * out.k_up[d1][q];
+                push(&mut k, i, pq, v);
+                push(&mut k, pq, i, v);
+            }
+        }
+    }
+    // follower pressures: -p d^2V over each loaded curve
+    let current = |seg: &[usize; 3]| -> [[f64; 2]; 3] {
+        std::array::from_fn(|a| {
+            let node = seg[a];
+            [
+                mesh.nodes[node][0] + state.displacement[node][0],
+                mesh.nodes[node][1] + state.displacement[node][1],
+            ]
+        })
+    };
+    let mut loads: Vec<(&str, f64)> = Vec::new();
+    match problem.control() {
+        Control::Volume => loads.push((&problem.cavity_curve, state.cavity_pressure)),
+        Control::Pressure => loads.push((&problem.cavity_curve, target)),
+        Control::MeanDisplacement { .. } => {}
+    }
+    let mut owned: Vec<(String, f64)> = Vec::new();
+    for c in problem.sealed_cavities() {
+        let mut v = c.offset;
+        for (name, sign) in &c.curves {
+            for seg in mesh.curve(name) {
+                v += sign * crate::cavity::segment_volume(&current(seg)).volume;
+            }
+        }
+        // dE_gas/dV = -(gauge pressure)
+        let (_, de, _) = c.gas_energy(v)?;
+        for (name, sign) in &c.curves {
+            owned.push((name.clone(), -de * sign));
+        }
+    }
+    for (kc, c) in problem.gas_chambers().iter().enumerate() {
+        let pi = state.chamber_pressure.get(kc).copied().unwrap_or(0.0);
+        for (name, sign) in &c.faces {
+            owned.push((name.clone(), pi * sign));
+        }
+    }
+    loads.extend(owned.iter().map(|(s, p)| (s.as_str(), *p)));
+    for (curve, p) in loads {
+        if p == 0.0 {
+            continue;
+        }
+        for seg in mesh.curve(curve) {
+            let h = segment_volume_harmonic(&current(seg), n);
+            let dofs: [Slot; 9] = std::array::from_fn(|d| slots[3 * seg[d / 3] + d % 3]);
+            for (d1, s1) in dofs.iter().enumerate() {
+                let Some((i, ci)) = *s1 else { continue };
+                for (d2, s2) in dofs.iter().enumerate() {
+                    if let Some((j, cj)) = *s2 {
+                        push(&mut k, i, j, -p * ci * cj * h[d1][d2]);
+                    }
+                }
+            }
+        }
+    }
+    if let Some(c) = problem.base_contact() {
+        let ratio = theta_weight(n) / theta_weight(0);
+        for (&node, &w) in c.nodes.iter().zip(&c.weights) {
+            let z = mesh.nodes[node][1] + state.displacement[node][1];
+            if z > 0.0 {
+                continue;
+            }
+            if let Some((i, ci)) = slots[3 * node + 1] {
+                push(&mut k, i, i, ratio * c.stiffness * w * ci * ci);
+            }
+        }
+    }
+    Ok((k, n_free))
+}
+
+/// Inertia of `K_n` on the displacements (the element pressures'
+/// constraints removed): `negative` counts the unstable harmonic-`n` modes.
+pub fn harmonic_inertia<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+    n: usize,
+    lblt: &mut SparseLblt,
+) -> Result<Inertia, ShellError> {
+    let (k, n_free) = harmonic_tangent(problem, state, target, n)?;
+    let l = problem.mesh.length_scale();
+    let p0 = problem
+        .material
+        .reference_pressure()
+        .abs()
+        .max(f64::MIN_POSITIVE);
+    let p_scale = p0 * (1.0 + problem.material.dilatation_penalty().max(0.0) / p0).sqrt();
+    let d: Vec<f64> = (0..k.size)
+        .map(|i| if i < n_free { l } else { p_scale })
+        .collect();
+    let full = lblt.factorize_scaled(&k, &d, 1.0 / (p0 * l * l * l))?;
+    let m = k.size - n_free;
+    if full.negative < m || full.positive < m {
+        return Err(ShellError::LinearSolve {
+            reason: format!(
+                "harmonic {n}: KKT inertia {full:?} inconsistent with {m} pressure constraints"
+            ),
+        });
+    }
+    Ok(Inertia {
+        positive: full.positive - m,
+        negative: full.negative - m,
+        zero: full.zero,
+    })
+}
+
+/// The harmonics `1..=n_max` at `state`: `(n, inertia)` each.
+pub fn harmonic_scan<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+    n_max: usize,
+) -> Result<Vec<(usize, Inertia)>, ShellError> {
+    // n = 1 has its own pattern (the axis moves); n >= 2 share one
+    let (mut first, mut rest) = (SparseLblt::default(), SparseLblt::default());
+    (1..=n_max)
+        .map(|n| {
+            let lblt = if n == 1 { &mut first } else { &mut rest };
+            Ok((n, harmonic_inertia(problem, state, target, n, lblt)?))
+        })
+        .collect()
+}

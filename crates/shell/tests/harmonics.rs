@@ -1,0 +1,128 @@
+//! Stability against non-axisymmetric modes (issue 19): the harmonic
+//! tangents `K_n` ([`shell::harmonics`]) on the two classical cases of the
+//! issue.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use shell::harmonics::{harmonic_inertia, harmonic_scan};
+use shell::mesh::sphere::spherical_shell_quarter;
+use shell::reference::ThickSphere;
+use shell::solver::ldlt::SparseLblt;
+use shell::solver::newton;
+use shell::{NeoHookean, Problem};
+
+#[test]
+fn a_thick_sphere_stays_stable_for_every_harmonic_up_to_its_pressure_maximum() {
+    // B/A = 1.5 under volume-controlled inflation (Haughton and Ogden 1978:
+    // the first bifurcation comes after the pressure maximum); quarter
+    // model, modes symmetric about the equator
+    let sphere = ThickSphere {
+        inner: 1.0,
+        outer: 1.5,
+        shear_modulus: 1.0,
+    };
+    let (a_peak, _) = sphere.peak();
+    let mesh = spherical_shell_quarter(1.0, 1.5, 3, 12).unwrap();
+    let p = Problem::new(
+        mesh,
+        NeoHookean::new(1.0),
+        &[("axis", 0), ("symmetry", 1)],
+        "inner",
+    )
+    .unwrap();
+    let v0 = p.cavity_volume(&p.reference_state());
+    let mut state = p.reference_state();
+    for k in 1..=6 {
+        let a = 1.0 + (a_peak - 1.0) * 0.95 * k as f64 / 6.0;
+        let target = v0 + 0.5 * sphere.volume_change(a);
+        let (s, _, _) = newton(&p, &state, target, &Default::default()).unwrap();
+        state = s;
+        let scan = harmonic_scan(&p, &state, target, 12).unwrap();
+        let negatives: Vec<(usize, usize, usize)> =
+            scan.iter().map(|(n, i)| (*n, i.negative, i.zero)).collect();
+        eprintln!("a/A = {a:.4}: (n, negative, zero) {negatives:?}");
+        // n = 1 holds the rigid translation across the axis: one zero mode
+        // (counted zero or, at round-off, on either side) and no other
+        for (n, i) in &scan {
+            let allowed = usize::from(*n == 1);
+            assert!(
+                i.negative <= allowed && i.negative + i.zero <= allowed.max(1),
+                "a/A = {a}: harmonic {n} has {} negative modes",
+                i.negative
+            );
+        }
+    }
+}
+
+/// The external pressure (units of mu) at which harmonic `n` first loses
+/// stability on the thin sphere `problem`, by bisection between `lo`
+/// (stable) and `hi` (unstable).
+fn critical(problem: &Problem<NeoHookean>, n: usize, mut lo: f64, mut hi: f64) -> f64 {
+    let mut lblt = SparseLblt::default();
+    let mut at = |p_ext: f64| -> usize {
+        let (s, _, _) = newton(
+            problem,
+            &problem.reference_state(),
+            -p_ext,
+            &Default::default(),
+        )
+        .unwrap();
+        if n == 0 {
+            // the axisymmetric modes, pressure held: today's classification
+            shell::stability::state_stability(problem, &s, -p_ext)
+                .unwrap()
+                .free
+                .negative
+        } else {
+            harmonic_inertia(problem, &s, -p_ext, n, &mut lblt)
+                .unwrap()
+                .negative
+        }
+    };
+    assert_eq!(at(lo), 0, "n = {n}: unstable already at {lo}");
+    assert!(at(hi) > 0, "n = {n}: still stable at {hi}");
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if at(mid) > 0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo < 1e-4 * hi {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn a_thin_sphere_buckles_at_the_classical_pressure_in_every_harmonic() {
+    // T/R = 0.02 (R the mid-surface radius), external follower pressure on
+    // the outer surface: p_cr = 4 mu (T/R)^2 for an incompressible sphere,
+    // the mode degenerate in n up to l_cr ~ 12. Measured: +2.98 % for n = 2,
+    // 4 and 8 alike (the degeneracy, to 1e-4), on 1 x 64 as on 1 x 128 and
+    // 2 x 64 (+2.86 %); at T/R = 0.01, +1.89 %: the thin-shell formula's
+    // error at finite thickness, not the mesh's
+    let (inner, outer) = (0.99, 1.01);
+    let mesh = spherical_shell_quarter(inner, outer, 1, 64).unwrap();
+    let p = Problem::new(
+        mesh,
+        NeoHookean::new(1.0),
+        &[("axis", 0), ("symmetry", 1)],
+        "outer",
+    )
+    .unwrap()
+    .with_pressure_control();
+    let t_over_r = (outer - inner) / (0.5 * (outer + inner));
+    let p_cr = 4.0 * t_over_r * t_over_r;
+    for n in [0, 2, 4, 8] {
+        let pc = critical(&p, n, 0.5 * p_cr, 1.5 * p_cr);
+        eprintln!(
+            "n = {n}: critical external pressure {pc:.6e} mu, classical {p_cr:.6e} ({:+.2} %)",
+            100.0 * (pc / p_cr - 1.0)
+        );
+        assert!(
+            (pc / p_cr - 1.0).abs() < 0.03,
+            "n = {n}: {pc} against {p_cr}"
+        );
+    }
+}
