@@ -249,6 +249,7 @@ mod tests {
     /// times the harmonic perturbation `(dq, dp)`, by the trapezoidal rule in
     /// `theta` on `m` points (exact for the trigonometric polynomials of
     /// the second variation when `m > 4 n`).
+    #[allow(clippy::too_many_arguments)]
     fn energy_3d(
         mat: &NeoHookean,
         x: &[[f64; 2]; 9],
