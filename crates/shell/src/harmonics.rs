@@ -219,13 +219,8 @@ pub fn harmonic_inertia<M: Material>(
     lblt: &mut SparseLblt,
 ) -> Result<Inertia, ShellError> {
     let (k, n_free) = harmonic_tangent(problem, state, target, n)?;
-    let l = problem.mesh.length_scale();
-    let p0 = problem
-        .material
-        .reference_pressure()
-        .abs()
-        .max(f64::MIN_POSITIVE);
-    let p_scale = p0 * (1.0 + problem.material.dilatation_penalty().max(0.0) / p0).sqrt();
+    // the scaling of the axisymmetric classification (stability.rs)
+    let (l, p0, p_scale) = crate::stability::block_scales(problem);
     let d: Vec<f64> = (0..k.size)
         .map(|i| if i < n_free { l } else { p_scale })
         .collect();

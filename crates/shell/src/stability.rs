@@ -162,17 +162,7 @@ pub const ZERO_TOLERANCE: f64 = 1e-11;
 pub fn tangent_scaling<M: Material>(problem: &Problem<M>) -> (Vec<f64>, f64) {
     let n = problem.unknowns();
     let nu = problem.free_displacements();
-    let l = problem.mesh.length_scale();
-    let p0 = problem
-        .material
-        .reference_pressure()
-        .abs()
-        .max(f64::MIN_POSITIVE);
-    // the pressure block's pivots are about -B K^-1 B^T: a dilatation
-    // penalty kappa stiffens K along B, so the pressures are scaled up by
-    // sqrt(1 + kappa / p0) to keep those pivots O(1) (otherwise thin
-    // shells' fall under the relative zero tolerance)
-    let p_scale = p0 * (1.0 + problem.material.dilatation_penalty().max(0.0) / p0).sqrt();
+    let (l, p0, p_scale) = block_scales(problem);
     let mut unit = vec![0.0; n];
     unit[n - 1] = 1.0;
     let control_scale = 1.0 / problem.residual_norm(&unit);
@@ -188,6 +178,23 @@ pub fn tangent_scaling<M: Material>(problem: &Problem<M>) -> (Vec<f64>, f64) {
         })
         .collect();
     (d, 1.0 / (p0 * l * l * l))
+}
+
+/// The scales of [`tangent_scaling`]: the mesh length `L`, the material's
+/// reference pressure `p_0` and the element pressures' scale.
+pub(crate) fn block_scales<M: Material>(problem: &Problem<M>) -> (f64, f64, f64) {
+    let l = problem.mesh.length_scale();
+    let p0 = problem
+        .material
+        .reference_pressure()
+        .abs()
+        .max(f64::MIN_POSITIVE);
+    // the pressure block's pivots are about -B K^-1 B^T: a dilatation
+    // penalty kappa stiffens K along B, so the pressures are scaled up by
+    // sqrt(1 + kappa / p0) to keep those pivots O(1) (otherwise thin
+    // shells' fall under the relative zero tolerance)
+    let p_scale = p0 * (1.0 + problem.material.dilatation_penalty().max(0.0) / p0).sqrt();
+    (l, p0, p_scale)
 }
 
 /// [`tangent_scaling`] adjusted to the tangent `k` where a penalty makes a

@@ -30,11 +30,10 @@
 //! penalty). For `n = 0` the `(a, b)` block is the axisymmetric tangent of
 //! [`super::q9p1::evaluate`] and `c` is the decoupled torsion.
 
-use super::quadrature::gauss3;
-use super::shape::q9;
+use super::q9p1::gauss_points;
 use crate::error::ShellError;
 use crate::material::Material;
-use crate::tensor::{cofactor, Mat3};
+use crate::tensor::cofactor;
 
 /// Displacement dofs of one element per harmonic: `(a, b, c)` at 9 nodes.
 pub const HARMONIC_DOFS: usize = 27;
@@ -85,81 +84,6 @@ pub fn gradient_amplitude(k: usize, nv: f64, dn: [f64; 2], radius: f64, n: usize
         }
     }
     g
-}
-
-/// Base deformation gradient at one Gauss point, with the shape values,
-/// their reference gradients, the reference radius and the weight `dR dZ`.
-pub(crate) struct GaussPoint {
-    pub f: Mat3,
-    pub n: [f64; 9],
-    pub dnx: [[f64; 2]; 9],
-    pub radius: f64,
-    pub weight: f64,
-    pub pressure_basis: [f64; 3],
-}
-
-/// The 3 x 3 Gauss points of an element at the displacement `u`.
-pub(crate) fn gauss_points(
-    x_ref: &[[f64; 2]; 9],
-    u: &[[f64; 2]; 9],
-    element: usize,
-) -> Result<Vec<GaussPoint>, ShellError> {
-    let rule = gauss3();
-    let mut out = Vec::with_capacity(9);
-    for &(eta, wy) in &rule {
-        for &(xi, wx) in &rule {
-            let (n, dn) = q9(xi, eta);
-            let mut jac = [[0.0; 2]; 2];
-            let mut radius = 0.0;
-            for a in 0..9 {
-                radius += n[a] * x_ref[a][0];
-                for i in 0..2 {
-                    for j in 0..2 {
-                        jac[i][j] += x_ref[a][i] * dn[a][j];
-                    }
-                }
-            }
-            let det_j = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-            if det_j <= 0.0 || radius <= 0.0 {
-                return Err(ShellError::InvalidElement {
-                    element,
-                    reason: format!(
-                        "reference Jacobian {det_j:e}, radius {radius:e} at a Gauss point"
-                    ),
-                });
-            }
-            let inv = [
-                [jac[1][1] / det_j, -jac[0][1] / det_j],
-                [-jac[1][0] / det_j, jac[0][0] / det_j],
-            ];
-            let mut dnx = [[0.0; 2]; 9];
-            for a in 0..9 {
-                for jj in 0..2 {
-                    dnx[a][jj] = dn[a][0] * inv[0][jj] + dn[a][1] * inv[1][jj];
-                }
-            }
-            let mut f: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]];
-            let mut r_cur = 0.0;
-            for a in 0..9 {
-                r_cur += n[a] * (x_ref[a][0] + u[a][0]);
-                for i in 0..2 {
-                    for jj in 0..2 {
-                        f[i][jj] += u[a][i] * dnx[a][jj];
-                    }
-                }
-            }
-            f[2][2] = r_cur / radius;
-            out.push(GaussPoint {
-                f,
-                n,
-                dnx,
-                radius,
-                weight: wx * wy * det_j,
-                pressure_basis: [1.0, xi, eta],
-            });
-        }
-    }
-    Ok(out)
 }
 
 /// The harmonic-`n` tangent of one element at the axisymmetric state

@@ -75,11 +75,101 @@ pub fn evaluate<M: Material>(
         k_up: [[0.0; PRESSURE_DOFS]; DISPLACEMENT_DOFS],
         deformed_volume: 0.0,
     };
+    for gp in gauss_points(x_ref, u, element)? {
+        let GaussPoint {
+            f,
+            n,
+            dnx,
+            radius,
+            weight,
+            pressure_basis: pn,
+        } = gp;
+        let jdet = determinant(&f);
+        if f[2][2] <= 0.0 || f[0][0] * f[1][1] - f[0][1] * f[1][0] <= 0.0 {
+            return Err(ShellError::InvertedElement {
+                element,
+                jacobian: jdet,
+            });
+        }
+        let pressure = p[0] + p[1] * pn[1] + p[2] * pn[2];
+        let w = weight * 2.0 * std::f64::consts::PI * radius;
+        out.energy += w * material.mixed_energy(&f, pressure);
+        out.deformed_volume += w * jdet;
+        let stress = material.mixed_first_piola(&f, pressure);
+        let cof = cofactor(&f);
+        // dF/du_d on the five components of F a displacement moves
+        // (rz-plane and hoop, `ACTIVE`): u_r of node a moves F_rR,
+        // F_rZ and F_tt (= r / R), u_z moves F_zR and F_zZ
+        let b: [[f64; 5]; DISPLACEMENT_DOFS] = std::array::from_fn(|d| {
+            let a = d / 2;
+            if d % 2 == 0 {
+                [dnx[a][0], dnx[a][1], 0.0, 0.0, n[a] / radius]
+            } else {
+                [0.0, 0.0, dnx[a][0], dnx[a][1], 0.0]
+            }
+        });
+        let on = |m: &Mat3| -> [f64; 5] { std::array::from_fn(|c| m[ACTIVE[c].0][ACTIVE[c].1]) };
+        let (stress5, cof5) = (on(&stress), on(&cof));
+        for q in 0..PRESSURE_DOFS {
+            out.residual_p[q] -= w * (jdet - 1.0) * pn[q];
+        }
+        for (d, bd) in b.iter().enumerate() {
+            out.residual_u[d] += w * dot5(&stress5, bd);
+            let c = dot5(&cof5, bd);
+            for q in 0..PRESSURE_DOFS {
+                out.k_up[d][q] -= w * c * pn[q];
+            }
+        }
+        if with_tangent {
+            let a4 = material.mixed_tangent(&f, pressure);
+            let a5: [[f64; 5]; 5] = std::array::from_fn(|i| {
+                let ii = 3 * ACTIVE[i].0 + ACTIVE[i].1;
+                std::array::from_fn(|j| a4[ii][3 * ACTIVE[j].0 + ACTIVE[j].1])
+            });
+            for d1 in 0..DISPLACEMENT_DOFS {
+                // t = w A : dF/du_d1
+                let t: [f64; 5] = std::array::from_fn(|i| w * dot5(&a5[i], &b[d1]));
+                for d2 in d1..DISPLACEMENT_DOFS {
+                    out.k_uu[d1][d2] += dot5(&t, &b[d2]);
+                }
+            }
+        }
+    }
+    if with_tangent {
+        for d1 in 0..DISPLACEMENT_DOFS {
+            for d2 in 0..d1 {
+                out.k_uu[d1][d2] = out.k_uu[d2][d1];
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The deformation gradient at one Gauss point, with the shape values,
+/// their reference gradients, the reference radius, the weight `dR dZ`
+/// and the pressure basis `(1, xi, eta)`.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct GaussPoint {
+    pub f: Mat3,
+    pub n: [f64; 9],
+    pub dnx: [[f64; 2]; 9],
+    pub radius: f64,
+    pub weight: f64,
+    pub pressure_basis: [f64; 3],
+}
+
+/// The 3 x 3 Gauss points of an element at the displacement `u`.
+pub(crate) fn gauss_points(
+    x_ref: &[[f64; 2]; 9],
+    u: &[[f64; 2]; 9],
+    element: usize,
+) -> Result<[GaussPoint; 9], ShellError> {
     let rule = gauss3();
+    let mut out = [GaussPoint::default(); 9];
+    let mut k = 0;
     for &(eta, wy) in &rule {
         for &(xi, wx) in &rule {
             let (n, dn) = q9(xi, eta);
-            // reference Jacobian d(R, Z)/d(xi, eta)
             let mut jac = [[0.0; 2]; 2];
             let mut radius = 0.0;
             for a in 0..9 {
@@ -103,7 +193,6 @@ pub fn evaluate<M: Material>(
                 [jac[1][1] / det_j, -jac[0][1] / det_j],
                 [-jac[1][0] / det_j, jac[0][0] / det_j],
             ];
-            // dN/dX_J = dN/dxi_m (dxi_m/dX_J)
             let mut dnx = [[0.0; 2]; 9];
             for a in 0..9 {
                 for jj in 0..2 {
@@ -121,65 +210,15 @@ pub fn evaluate<M: Material>(
                 }
             }
             f[2][2] = r_cur / radius;
-            let jdet = determinant(&f);
-            if f[2][2] <= 0.0 || f[0][0] * f[1][1] - f[0][1] * f[1][0] <= 0.0 {
-                return Err(ShellError::InvertedElement {
-                    element,
-                    jacobian: jdet,
-                });
-            }
-            let pn = [1.0, xi, eta];
-            let pressure = p[0] + p[1] * xi + p[2] * eta;
-            let w = wx * wy * det_j * 2.0 * std::f64::consts::PI * radius;
-            out.energy += w * material.mixed_energy(&f, pressure);
-            out.deformed_volume += w * jdet;
-            let stress = material.mixed_first_piola(&f, pressure);
-            let cof = cofactor(&f);
-            // dF/du_d on the five components of F a displacement moves
-            // (rz-plane and hoop, `ACTIVE`): u_r of node a moves F_rR,
-            // F_rZ and F_tt (= r / R), u_z moves F_zR and F_zZ
-            let b: [[f64; 5]; DISPLACEMENT_DOFS] = std::array::from_fn(|d| {
-                let a = d / 2;
-                if d % 2 == 0 {
-                    [dnx[a][0], dnx[a][1], 0.0, 0.0, n[a] / radius]
-                } else {
-                    [0.0, 0.0, dnx[a][0], dnx[a][1], 0.0]
-                }
-            });
-            let on =
-                |m: &Mat3| -> [f64; 5] { std::array::from_fn(|c| m[ACTIVE[c].0][ACTIVE[c].1]) };
-            let (stress5, cof5) = (on(&stress), on(&cof));
-            for q in 0..PRESSURE_DOFS {
-                out.residual_p[q] -= w * (jdet - 1.0) * pn[q];
-            }
-            for (d, bd) in b.iter().enumerate() {
-                out.residual_u[d] += w * dot5(&stress5, bd);
-                let c = dot5(&cof5, bd);
-                for q in 0..PRESSURE_DOFS {
-                    out.k_up[d][q] -= w * c * pn[q];
-                }
-            }
-            if with_tangent {
-                let a4 = material.mixed_tangent(&f, pressure);
-                let a5: [[f64; 5]; 5] = std::array::from_fn(|i| {
-                    let ii = 3 * ACTIVE[i].0 + ACTIVE[i].1;
-                    std::array::from_fn(|j| a4[ii][3 * ACTIVE[j].0 + ACTIVE[j].1])
-                });
-                for d1 in 0..DISPLACEMENT_DOFS {
-                    // t = w A : dF/du_d1
-                    let t: [f64; 5] = std::array::from_fn(|i| w * dot5(&a5[i], &b[d1]));
-                    for d2 in d1..DISPLACEMENT_DOFS {
-                        out.k_uu[d1][d2] += dot5(&t, &b[d2]);
-                    }
-                }
-            }
-        }
-    }
-    if with_tangent {
-        for d1 in 0..DISPLACEMENT_DOFS {
-            for d2 in 0..d1 {
-                out.k_uu[d1][d2] = out.k_uu[d2][d1];
-            }
+            out[k] = GaussPoint {
+                f,
+                n,
+                dnx,
+                radius,
+                weight: wx * wy * det_j,
+                pressure_basis: [1.0, xi, eta],
+            };
+            k += 1;
         }
     }
     Ok(out)

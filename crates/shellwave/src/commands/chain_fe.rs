@@ -426,9 +426,12 @@ fn write_plots(array: &FeArray, records: &[Record], dir: &Path) -> Result<()> {
 }
 
 /// What the study saw for its published array cases (spec 4; issue 18):
-/// shells switched of N.
-fn published(origin: &str) -> Option<(usize, usize)> {
-    if origin.contains("'n10-forward'") || origin.contains("'n10-backward'") {
+/// shells switched of N. The 10 psi (69 kPa) pulse is the experiment that
+/// carried the N = 10 wave through; the counts of the 15-25 psi pulses are
+/// not stated.
+pub(crate) fn published(origin: &str) -> Option<(usize, usize)> {
+    let pulse = origin.contains("'p10psi-forward'") || origin.contains("'p10psi-backward'");
+    if origin.contains("'n10-forward'") || origin.contains("'n10-backward'") || pulse {
         Some((10, 10))
     } else if origin.contains("'n12-forward'") {
         Some((6, 12))
@@ -508,6 +511,11 @@ mod tests {
             Some((10, 10))
         );
         assert_eq!(published("built-in scenario 'n12-forward'"), Some((6, 12)));
+        assert_eq!(
+            published("built-in scenario 'p10psi-forward'"),
+            Some((10, 10))
+        );
+        assert_eq!(published("built-in scenario 'p15psi-forward'"), None);
         assert_eq!(published("my.toml"), None);
     }
 }

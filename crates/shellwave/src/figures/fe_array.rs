@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use shell::State;
 
 use super::{Detail, Made};
-use crate::commands::chain_fe::{build, FeArgs};
+use crate::commands::chain_fe::{build, published, FeArgs};
 use crate::scenario::{Overrides, ScenarioFile};
 
 /// One FE case as recorded: the run's outcome and every shell's pole
@@ -65,6 +65,14 @@ fn cases(detail: Detail) -> Vec<(&'static str, &'static str, &'static str)> {
             detail.pick("0.2s", "4ms"),
         ),
     ]
+}
+
+/// `"; the study: S of N"` for a published case.
+fn study(name: &str) -> String {
+    ScenarioFile::load(name)
+        .ok()
+        .and_then(|f| published(&f.origin))
+        .map_or(String::new(), |(s, n)| format!("; the study: {s} of {n}"))
 }
 
 fn run_case(name: &str, mesh: &str, t_end: &str) -> Result<FeCase> {
@@ -181,7 +189,10 @@ pub fn fe_array(out: &Path, detail: Detail) -> Result<Made> {
         made.draw_grid(
             &figs,
             2,
-            Some(&format!("{name}: FE array against the 1-DOF chain")),
+            Some(&format!(
+                "{name}: FE array against the 1-DOF chain{}",
+                study(name)
+            )),
             &out.join(format!("fe-array-{name}")),
         )?;
         made.number(&format!("{name}_fe_switched"), o.switched);
@@ -189,7 +200,7 @@ pub fn fe_array(out: &Path, detail: Detail) -> Result<Made> {
         made.number(&format!("{name}_fe_t_reached_s"), o.t_reached);
         lines.push(format!(
             "{name}: FE ({mesh} per half, {} unknowns, {} steps{ended}) switched {} of {}, \
-             arrivals {}; the 1-DOF chain switched {} of {}, arrivals {}",
+             arrivals {}; the 1-DOF chain switched {} of {}, arrivals {}{}",
             o.dofs,
             o.time_steps,
             o.switched,
@@ -197,7 +208,8 @@ pub fn fe_array(out: &Path, detail: Detail) -> Result<Made> {
             arrivals(&o.arrival_times_s),
             r.switched,
             r.n,
-            arrivals(&r.arrival_times_s)
+            arrivals(&r.arrival_times_s),
+            study(name)
         ));
     }
     lines.push(
