@@ -7,7 +7,7 @@
 
 use shell::continuation::pole::trace_displacement_controlled;
 use shell::continuation::DisplacementControlParams;
-use shell::harmonics::harmonic_scan;
+use shell::harmonics::{harmonic_modes, harmonic_scan};
 use shell::mesh::shell::names;
 use shell::shells::double::double_names;
 use shell::shells::{DoubleShell, DoubleShellParams};
@@ -80,9 +80,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = trace_displacement_controlled(&pole, &a, wa, wb, &params)?;
     println!("pole (mm)  force (N)  U (mJ)  negative modes per n = 1..{n_max}");
     let mut first: Option<(usize, f64)> = None;
+    let mut seen = vec![false; n_max + 1];
+    let mut shapes = Vec::new();
     for (pt, s) in path.points.iter().zip(&path.states) {
         let scan = harmonic_scan(&pole, s, pt.displacement, n_max)?;
         let neg: Vec<usize> = scan.iter().map(|(_, i)| i.negative).collect();
+        for (n, i) in &scan {
+            if i.negative > 0 && !seen[*n] {
+                seen[*n] = true;
+                for m in harmonic_modes(&pole, s, pt.displacement, *n, i.negative)? {
+                    shapes.push(format!(
+                        "  n = {n} from pole {:.4} mm: eigenvalue {:.3e}, participation {:.4} ({}), residual {:.1e}",
+                        pt.displacement * 1e3,
+                        m.eigenvalue,
+                        m.participation,
+                        if m.local { "mesh-scale" } else { "global" },
+                        m.residual
+                    ));
+                }
+            }
+        }
         if first.is_none() {
             if let Some(k) = neg.iter().position(|&c| c > 0) {
                 first = Some((k + 1, pt.displacement));
@@ -94,6 +111,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             pt.force,
             pt.energy * 1e3
         );
+    }
+    println!("the modes where each harmonic first goes unstable:");
+    for line in &shapes {
+        println!("{line}");
     }
     match first {
         Some((n, w)) => println!(

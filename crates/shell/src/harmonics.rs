@@ -247,12 +247,263 @@ pub fn harmonic_scan<M: Material>(
     target: f64,
     n_max: usize,
 ) -> Result<Vec<(usize, Inertia)>, ShellError> {
-    // n = 1 has its own pattern (the axis moves); n >= 2 share one
-    let (mut first, mut rest) = (SparseLblt::default(), SparseLblt::default());
-    (1..=n_max)
-        .map(|n| {
-            let lblt = if n == 1 { &mut first } else { &mut rest };
-            Ok((n, harmonic_inertia(problem, state, target, n, lblt)?))
+    HarmonicScanner::default().scan(problem, state, target, n_max)
+}
+
+/// [`harmonic_scan`] along a path: the symbolic factorisations (one for
+/// `n = 1`, whose axis dof differs, one shared by `n >= 2`) are kept from
+/// state to state.
+#[derive(Debug, Default)]
+pub struct HarmonicScanner {
+    first: SparseLblt,
+    rest: SparseLblt,
+}
+
+impl HarmonicScanner {
+    /// The harmonics `1..=n_max` at `state`: `(n, inertia)` each.
+    pub fn scan<M: Material>(
+        &mut self,
+        problem: &Problem<M>,
+        state: &State,
+        target: f64,
+        n_max: usize,
+    ) -> Result<Vec<(usize, Inertia)>, ShellError> {
+        (1..=n_max)
+            .map(|n| {
+                let lblt = if n == 1 {
+                    &mut self.first
+                } else {
+                    &mut self.rest
+                };
+                Ok((n, harmonic_inertia(problem, state, target, n, lblt)?))
+            })
+            .collect()
+    }
+
+    /// Symbolic analyses computed so far (two along a whole path).
+    pub fn symbolic_factorisations(&self) -> usize {
+        self.first.symbolic_factorisations + self.rest.symbolic_factorisations
+    }
+}
+
+/// A non-positive mode of `K_n` (pressure control: the volume constraint
+/// does not act for `n >= 1`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HarmonicMode {
+    /// The harmonic.
+    pub n: usize,
+    /// Rayleigh quotient `x^T K_n x / x^T x` of the unit mode (N/m per unit
+    /// harmonic amplitude: the theta integral's weight included).
+    pub eigenvalue: f64,
+    /// Participation ratio over the free harmonic dofs
+    /// ([`crate::stability::participation_ratio`]), the measure of
+    /// [`crate::stability::free_modes`].
+    pub participation: f64,
+    /// Mesh-scale ([`crate::stability::LOCAL_MODE_PARTICIPATION`]).
+    pub local: bool,
+    /// Residual `|(lambda - sigma) T x - x|` of the unit mode, `T` the
+    /// inverse of the shifted `K_n - sigma I` on the element constraints
+    /// (convergence of the iteration).
+    pub residual: f64,
+    /// Per node, the amplitudes `(a, b, c)` of `(u_r cos, u_z cos,
+    /// u_theta sin)(n theta)`, scaled to a largest entry of 1.
+    pub shape: Vec<[f64; 3]>,
+}
+
+/// The negative modes of `K_n` at `state` (at most `count`, lowest
+/// first), by subspace iteration on the inverse of the shifted KKT matrix
+/// (the sparse LBLT factor of `K_n - sigma I`, `sigma` just below the
+/// lowest eigenvalue, found from the inertia; each iterate satisfies the
+/// element constraints) and a Rayleigh-Ritz step on `K_n`. Pass the
+/// count of [`harmonic_inertia`].
+pub fn harmonic_modes<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+    n: usize,
+    count: usize,
+) -> Result<Vec<HarmonicMode>, ShellError> {
+    let (k, n_free) = harmonic_tangent(problem, state, target, n)?;
+    let (slots, _) = dof_map(problem, n);
+    let mut lblt = SparseLblt::default();
+    let (l, p0, p_scale) = crate::stability::block_scales(problem);
+    let d: Vec<f64> = (0..k.size)
+        .map(|i| if i < n_free { l } else { p_scale })
+        .collect();
+    let m = k.size - n_free;
+    // a shift just below the lowest eigenvalue (Sylvester: the inertia of
+    // K - sigma I counts the eigenvalues below sigma), so that the
+    // iteration on (K - sigma I)^-1 finds the lowest modes first, however
+    // far below zero the mesh-scale ones lie
+    let diag_scale = k
+        .rows
+        .iter()
+        .zip(&k.cols)
+        .zip(&k.values)
+        .filter(|((i, j), _)| i == j && **i < n_free)
+        .fold(0.0_f64, |a, (_, v)| a.max(v.abs()));
+    let mut shifted = k.clone();
+    let mut factor_at = |sigma: f64, lblt: &mut SparseLblt| -> Result<usize, ShellError> {
+        shifted.values.truncate(k.values.len());
+        shifted.rows.truncate(k.rows.len());
+        shifted.cols.truncate(k.cols.len());
+        for i in 0..n_free {
+            shifted.rows.push(i);
+            shifted.cols.push(i);
+            shifted.values.push(-sigma);
+        }
+        let inertia = lblt.factorize_scaled(&shifted, &d, 1.0 / (p0 * l * l * l))?;
+        Ok(inertia.negative.saturating_sub(m))
+    };
+    let mut below = 0.0;
+    let mut sigma = -1e-6 * diag_scale;
+    for _ in 0..60 {
+        if factor_at(sigma, &mut lblt)? == 0 {
+            break;
+        }
+        below = sigma;
+        sigma *= 2.0;
+    }
+    // bisect towards the lowest eigenvalue: sigma has none below it, `below`
+    // has some
+    for _ in 0..4 {
+        let mid = 0.5 * (sigma + below);
+        if factor_at(mid, &mut lblt)? == 0 {
+            sigma = mid;
+        } else {
+            below = mid;
+        }
+    }
+    // slightly under the lowest eigenvalue, not on it
+    let sigma = sigma - 0.01 * (below - sigma).abs();
+    factor_at(sigma, &mut lblt)?;
+    let width = (count + 4).min(n_free);
+    if width == 0 {
+        return Ok(Vec::new());
+    }
+    let k_uu = |x: &[f64]| -> Vec<f64> {
+        let mut y = vec![0.0; n_free];
+        for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
+            if i < n_free && j < n_free {
+                y[i] += v * x[j];
+            }
+        }
+        y
+    };
+    // seeded start vectors, smooth in the dof index
+    let mut basis: Vec<Vec<f64>> = (0..width)
+        .map(|c| {
+            (0..n_free)
+                .map(|i| ((i as f64 + 1.0) * (c as f64 + 1.0) * 0.618_033_988_749_895).sin())
+                .collect()
         })
-        .collect()
+        .collect();
+    let orthonormalise = |vs: &mut Vec<Vec<f64>>| {
+        for c in 0..vs.len() {
+            for prev in 0..c {
+                let dot: f64 = vs[c].iter().zip(&vs[prev]).map(|(a, b)| a * b).sum();
+                let (head, tail) = vs.split_at_mut(c);
+                for (x, y) in tail[0].iter_mut().zip(&head[prev]) {
+                    *x -= dot * y;
+                }
+            }
+            let norm = vs[c].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm > 0.0 {
+                vs[c].iter_mut().for_each(|x| *x /= norm);
+            }
+        }
+    };
+    let apply = |x: &[f64]| -> Result<Vec<f64>, ShellError> {
+        let mut rhs = vec![0.0; k.size];
+        rhs[..n_free].copy_from_slice(x);
+        let mut y = lblt.solve(&rhs)?;
+        y.truncate(n_free);
+        Ok(y)
+    };
+    for c in 0..width {
+        basis[c] = apply(&basis[c])?;
+    }
+    orthonormalise(&mut basis);
+    let mut ritz: Vec<(f64, Vec<f64>)> = Vec::new();
+    for _ in 0..60 {
+        let mut next = basis
+            .iter()
+            .map(|x| apply(x))
+            .collect::<Result<Vec<_>, _>>()?;
+        orthonormalise(&mut next);
+        basis = next;
+        // Rayleigh-Ritz on the span
+        let kb: Vec<Vec<f64>> = basis.iter().map(|x| k_uu(x)).collect();
+        let h = faer::Mat::<f64>::from_fn(width, width, |i, j| {
+            0.5 * (dot(&basis[i], &kb[j]) + dot(&basis[j], &kb[i]))
+        });
+        let evd = h
+            .self_adjoint_eigen(faer::Side::Lower)
+            .map_err(|e| ShellError::LinearSolve {
+                reason: format!("harmonic {n} Ritz step: {e:?}"),
+            })?;
+        let s = evd.S().column_vector();
+        let u = evd.U();
+        ritz = (0..width)
+            .map(|c| {
+                let v: Vec<f64> = (0..n_free)
+                    .map(|i| (0..width).map(|r| basis[r][i] * u[(r, c)]).sum())
+                    .collect();
+                (s[c], v)
+            })
+            .collect();
+        basis = ritz.iter().map(|(_, v)| v.clone()).collect();
+        let worst = ritz
+            .iter()
+            .take(count)
+            .map(|(lam, v)| apply(v).map(|tv| ritz_residual(&tv, *lam - sigma, v)))
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
+            .fold(0.0_f64, f64::max);
+        if worst < 1e-7 {
+            break;
+        }
+    }
+    let mut out = Vec::new();
+    for (lambda, v) in ritz.into_iter().filter(|(lam, _)| *lam < 0.0).take(count) {
+        let residual = ritz_residual(&apply(&v)?, lambda - sigma, &v);
+        let participation = crate::stability::participation_ratio(&v);
+        let mut shape: Vec<[f64; 3]> = (0..problem.mesh.nodes.len())
+            .map(|node| {
+                std::array::from_fn(|c| slots[3 * node + c].map_or(0.0, |(i, ci)| ci * v[i]))
+            })
+            .collect();
+        let big = shape
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, x| if x.abs() > m.abs() { *x } else { m });
+        if big != 0.0 {
+            shape.iter_mut().flatten().for_each(|x| *x /= big);
+        }
+        out.push(HarmonicMode {
+            n,
+            eigenvalue: lambda,
+            participation,
+            local: participation < crate::stability::LOCAL_MODE_PARTICIPATION,
+            residual,
+            shape,
+        });
+    }
+    Ok(out)
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `|lambda T v - v|` for the unit Ritz vector `v` and `tv = T v`, `T`
+/// the inverse of `K_n - sigma I` on the constraint null space and
+/// `lambda` the shifted eigenvalue: zero for an eigenpair, and it needs no
+/// projection onto that space.
+fn ritz_residual(tv: &[f64], lambda: f64, v: &[f64]) -> f64 {
+    tv.iter()
+        .zip(v)
+        .map(|(t, x)| (lambda * t - x).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }

@@ -3,11 +3,12 @@
 //! issue.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use shell::harmonics::{harmonic_inertia, harmonic_scan};
+use shell::harmonics::{harmonic_inertia, harmonic_modes, harmonic_scan, harmonic_tangent};
 use shell::mesh::sphere::spherical_shell_quarter;
 use shell::reference::ThickSphere;
 use shell::solver::ldlt::SparseLblt;
 use shell::solver::newton;
+use shell::stability::restricted_eigen;
 use shell::{NeoHookean, Problem};
 
 #[test]
@@ -124,5 +125,50 @@ fn a_thin_sphere_buckles_at_the_classical_pressure_in_every_harmonic() {
             (pc / p_cr - 1.0).abs() < 0.03,
             "n = {n}: {pc} against {p_cr}"
         );
+    }
+}
+
+#[test]
+fn the_unstable_harmonic_modes_match_the_dense_eigenproblem() {
+    // the thin sphere above its classical pressure: harmonic 4 has a few
+    // negative modes; the subspace iteration on the sparse factor must find
+    // the inertia's count, the dense restricted eigenvalues and a global
+    // (not mesh-scale) shape
+    let (inner, outer) = (0.99, 1.01);
+    let mesh = spherical_shell_quarter(inner, outer, 1, 64).unwrap();
+    let p = Problem::new(
+        mesh,
+        NeoHookean::new(1.0),
+        &[("axis", 0), ("symmetry", 1)],
+        "outer",
+    )
+    .unwrap()
+    .with_pressure_control();
+    let t_over_r = (outer - inner) / (0.5 * (outer + inner));
+    let p_ext = 1.1 * 4.0 * t_over_r * t_over_r;
+    let (s, _, _) = newton(&p, &p.reference_state(), -p_ext, &Default::default()).unwrap();
+    let n = 4;
+    let inertia = harmonic_inertia(&p, &s, -p_ext, n, &mut SparseLblt::default()).unwrap();
+    assert!(inertia.negative > 0, "harmonic {n} stable at 1.1 p_cr");
+    let modes = harmonic_modes(&p, &s, -p_ext, n, inertia.negative).unwrap();
+    assert_eq!(modes.len(), inertia.negative);
+    let (k, n_free) = harmonic_tangent(&p, &s, -p_ext, n).unwrap();
+    let mut dense = faer::Mat::<f64>::zeros(k.size, k.size);
+    for ((&i, &j), &v) in k.rows.iter().zip(&k.cols).zip(&k.values) {
+        dense[(i, j)] += v;
+    }
+    let (values, _) = restricted_eigen(&dense, k.size - n_free).unwrap();
+    for (m, lam) in modes.iter().zip(&values) {
+        eprintln!(
+            "n = {n}: subspace {:.9e}, dense {lam:.9e}, residual {:.1e}, participation {:.3}",
+            m.eigenvalue, m.residual, m.participation
+        );
+        assert!(
+            (m.eigenvalue - lam).abs() < 1e-6 * lam.abs(),
+            "{} vs {lam}",
+            m.eigenvalue
+        );
+        assert!(m.residual < 1e-5, "residual {}", m.residual);
+        assert!(!m.local, "participation {}", m.participation);
     }
 }
