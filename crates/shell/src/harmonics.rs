@@ -28,10 +28,14 @@
 //!
 //! Surface and plate contacts (the tunable shell) are not in `K_n` yet: a
 //! problem with them is refused.
+//!
+//! `n = 0` is accepted as a check ([`harmonic_tangent`]): its inertia is
+//! the pressure-held axisymmetric one (the torsion is stable), which
+//! `shellwave verify` compares along the single shell's path.
 
 use crate::assembly::{Control, Problem, State, Tangent};
 use crate::cavity::segment_volume_harmonic;
-use crate::element::harmonic::{harmonic_tangent as element_tangent, theta_weight, HARMONIC_DOFS};
+use crate::element::harmonic::{harmonic_points, theta_weight, HarmonicParts, HARMONIC_DOFS};
 use crate::element::q9p1::PRESSURE_DOFS;
 use crate::error::ShellError;
 use crate::material::Material;
@@ -52,6 +56,11 @@ fn dof_map<M: Material>(problem: &Problem<M>, n: usize) -> (Vec<Slot>, usize) {
         let r_held = problem.equation(node, 0).is_none();
         let z_held = problem.equation(node, 1).is_none();
         if on_axis {
+            if n == 0 && !z_held {
+                // the axis point moves along the axis only
+                slots[3 * node + 1] = Some((next, 1.0));
+                next += 1;
+            }
             if n == 1 {
                 // a lateral translation of the axis point: c = -a, b = 0
                 slots[3 * node] = Some((next, 1.0));
@@ -77,18 +86,62 @@ fn dof_map<M: Material>(problem: &Problem<M>, n: usize) -> (Vec<Slot>, usize) {
 }
 
 /// The harmonic-`n` tangent of `problem` at the axisymmetric `state`
-/// (converged for `target`), `n >= 1`: the triplets over the free
-/// harmonic dofs followed by `3 n_e` element pressures, and the number of
-/// free harmonic dofs.
+/// (converged for `target`): the triplets over the free harmonic dofs
+/// followed by `3 n_e` element pressures, and the number of free harmonic
+/// dofs. `n = 0` is the axisymmetric tangent with every load held (the
+/// pressure-controlled one of [`crate::stability`]) plus the decoupled
+/// torsion `c`, for problems without sealed cavities or chambers (their
+/// volume stiffness acts at `n = 0` and is not here).
 pub fn harmonic_tangent<M: Material>(
     problem: &Problem<M>,
     state: &State,
     target: f64,
     n: usize,
 ) -> Result<(Tangent, usize), ShellError> {
-    if n == 0 {
+    let points = state_points(problem, state)?;
+    tangent_from_points(problem, state, target, n, &points)
+}
+
+/// Every element's harmonic tangents at `state` ([`HarmonicParts`]).
+fn state_points<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+) -> Result<Vec<HarmonicParts>, ShellError> {
+    let mesh = &problem.mesh;
+    mesh.elements
+        .iter()
+        .enumerate()
+        .map(|(e, conn)| {
+            let xr = mesh.reference_coordinates(e);
+            let mut u = [[0.0; 2]; 9];
+            for (a, &node) in conn.iter().enumerate() {
+                u[a] = state.displacement[node];
+                if mesh.element_reference.is_some() {
+                    for c in 0..2 {
+                        u[a][c] += mesh.nodes[node][c] - xr[a][c];
+                    }
+                }
+            }
+            let points =
+                harmonic_points(&problem.material, &xr, &u, &state.element_pressure[e], e)?;
+            Ok(HarmonicParts::new(&points))
+        })
+        .collect()
+}
+
+/// [`harmonic_tangent`] from the elements' [`state_points`].
+fn tangent_from_points<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+    n: usize,
+    points: &[HarmonicParts],
+) -> Result<(Tangent, usize), ShellError> {
+    if n == 0 && (!problem.sealed_cavities().is_empty() || !problem.gas_chambers().is_empty()) {
         return Err(ShellError::InvalidInput(
-            "harmonic 0 is the axisymmetric tangent (Problem::evaluate)".into(),
+            "harmonic 0 lacks the sealed cavities' and chambers' volume stiffness: use the \
+             axisymmetric tangent (Problem::evaluate)"
+                .into(),
         ));
     }
     if !problem.surface_contacts().is_empty() || !problem.plate_contacts().is_empty() {
@@ -111,18 +164,13 @@ pub fn harmonic_tangent<M: Material>(
         k.cols.push(j);
         k.values.push(v);
     };
+    // every element's 27 x 27 block and its pressure coupling, at most
+    let per_element = HARMONIC_DOFS * HARMONIC_DOFS + 2 * HARMONIC_DOFS * PRESSURE_DOFS;
+    k.rows.reserve(per_element * n_e);
+    k.cols.reserve(per_element * n_e);
+    k.values.reserve(per_element * n_e);
     for (e, conn) in mesh.elements.iter().enumerate() {
-        let xr = mesh.reference_coordinates(e);
-        let mut u = [[0.0; 2]; 9];
-        for (a, &node) in conn.iter().enumerate() {
-            u[a] = state.displacement[node];
-            if mesh.element_reference.is_some() {
-                for c in 0..2 {
-                    u[a][c] += mesh.nodes[node][c] - xr[a][c];
-                }
-            }
-        }
-        let out = element_tangent(&problem.material, &xr, &u, &state.element_pressure[e], n, e)?;
+        let out = points[e].tangent(n);
         let sc = problem.element_scale(e);
         let dofs: [Slot; HARMONIC_DOFS] = std::array::from_fn(|d| slots[3 * conn[d / 3] + d % 3]);
         for (d1, s1) in dofs.iter().enumerate() {
@@ -218,7 +266,19 @@ pub fn harmonic_inertia<M: Material>(
     n: usize,
     lblt: &mut SparseLblt,
 ) -> Result<Inertia, ShellError> {
-    let (k, n_free) = harmonic_tangent(problem, state, target, n)?;
+    let points = state_points(problem, state)?;
+    inertia_from_points(problem, state, target, n, lblt, &points)
+}
+
+fn inertia_from_points<M: Material>(
+    problem: &Problem<M>,
+    state: &State,
+    target: f64,
+    n: usize,
+    lblt: &mut SparseLblt,
+    points: &[HarmonicParts],
+) -> Result<Inertia, ShellError> {
+    let (k, n_free) = tangent_from_points(problem, state, target, n, points)?;
     // the scaling of the axisymmetric classification (stability.rs)
     let (l, p0, p_scale) = crate::stability::block_scales(problem);
     let d: Vec<f64> = (0..k.size)
@@ -241,7 +301,7 @@ pub fn harmonic_inertia<M: Material>(
 }
 
 /// The harmonics `1..=n_max` at `state`: `(n, inertia)` each.
-pub fn harmonic_scan<M: Material>(
+pub fn harmonic_scan<M: Material + Sync>(
     problem: &Problem<M>,
     state: &State,
     target: f64,
@@ -250,39 +310,44 @@ pub fn harmonic_scan<M: Material>(
     HarmonicScanner::default().scan(problem, state, target, n_max)
 }
 
-/// [`harmonic_scan`] along a path: the symbolic factorisations (one for
-/// `n = 1`, whose axis dof differs, one shared by `n >= 2`) are kept from
-/// state to state.
+/// [`harmonic_scan`] along a path: one sparse LBLT per harmonic, so that
+/// each keeps its symbolic analysis from state to state, and the harmonics
+/// of a state factorised in parallel (rayon).
 #[derive(Debug, Default)]
 pub struct HarmonicScanner {
-    first: SparseLblt,
-    rest: SparseLblt,
+    lblt: Vec<SparseLblt>,
 }
 
 impl HarmonicScanner {
     /// The harmonics `1..=n_max` at `state`: `(n, inertia)` each.
-    pub fn scan<M: Material>(
+    pub fn scan<M: Material + Sync>(
         &mut self,
         problem: &Problem<M>,
         state: &State,
         target: f64,
         n_max: usize,
     ) -> Result<Vec<(usize, Inertia)>, ShellError> {
-        (1..=n_max)
-            .map(|n| {
-                let lblt = if n == 1 {
-                    &mut self.first
-                } else {
-                    &mut self.rest
-                };
-                Ok((n, harmonic_inertia(problem, state, target, n, lblt)?))
+        use rayon::prelude::*;
+        let points = state_points(problem, state)?;
+        if self.lblt.len() < n_max {
+            self.lblt.resize_with(n_max, SparseLblt::default);
+        }
+        self.lblt[..n_max]
+            .par_iter_mut()
+            .enumerate()
+            .map(|(k, lblt)| {
+                let n = k + 1;
+                Ok((
+                    n,
+                    inertia_from_points(problem, state, target, n, lblt, &points)?,
+                ))
             })
             .collect()
     }
 
-    /// Symbolic analyses computed so far (two along a whole path).
+    /// Symbolic analyses computed so far (one per harmonic along a path).
     pub fn symbolic_factorisations(&self) -> usize {
-        self.first.symbolic_factorisations + self.rest.symbolic_factorisations
+        self.lblt.iter().map(|l| l.symbolic_factorisations).sum()
     }
 }
 

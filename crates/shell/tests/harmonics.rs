@@ -3,13 +3,16 @@
 //! issue.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use shell::analysis::analyse_double;
 use shell::harmonics::{harmonic_inertia, harmonic_modes, harmonic_scan, harmonic_tangent};
 use shell::mesh::sphere::spherical_shell_quarter;
 use shell::reference::ThickSphere;
+use shell::shells::{DoubleShell, DoubleShellParams};
 use shell::solver::ldlt::SparseLblt;
 use shell::solver::newton;
 use shell::stability::restricted_eigen;
-use shell::{NeoHookean, Problem};
+use shell::verification::harmonic::{thin_sphere, thin_sphere_critical};
+use shell::{AnalysisParams, NeoHookean, Problem};
 
 #[test]
 fn a_thick_sphere_stays_stable_for_every_harmonic_up_to_its_pressure_maximum() {
@@ -54,47 +57,6 @@ fn a_thick_sphere_stays_stable_for_every_harmonic_up_to_its_pressure_maximum() {
     }
 }
 
-/// The external pressure (units of mu) at which harmonic `n` first loses
-/// stability on the thin sphere `problem`, by bisection between `lo`
-/// (stable) and `hi` (unstable).
-fn critical(problem: &Problem<NeoHookean>, n: usize, mut lo: f64, mut hi: f64) -> f64 {
-    let mut lblt = SparseLblt::default();
-    let mut at = |p_ext: f64| -> usize {
-        let (s, _, _) = newton(
-            problem,
-            &problem.reference_state(),
-            -p_ext,
-            &Default::default(),
-        )
-        .unwrap();
-        if n == 0 {
-            // the axisymmetric modes, pressure held: today's classification
-            shell::stability::state_stability(problem, &s, -p_ext)
-                .unwrap()
-                .free
-                .negative
-        } else {
-            harmonic_inertia(problem, &s, -p_ext, n, &mut lblt)
-                .unwrap()
-                .negative
-        }
-    };
-    assert_eq!(at(lo), 0, "n = {n}: unstable already at {lo}");
-    assert!(at(hi) > 0, "n = {n}: still stable at {hi}");
-    for _ in 0..30 {
-        let mid = 0.5 * (lo + hi);
-        if at(mid) > 0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-        if hi - lo < 1e-4 * hi {
-            break;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 #[test]
 fn a_thin_sphere_buckles_at_the_classical_pressure_in_every_harmonic() {
     // T/R = 0.02 (R the mid-surface radius), external follower pressure on
@@ -103,20 +65,9 @@ fn a_thin_sphere_buckles_at_the_classical_pressure_in_every_harmonic() {
     // 4 and 8 alike (the degeneracy, to 1e-4), on 1 x 64 as on 1 x 128 and
     // 2 x 64 (+2.86 %); at T/R = 0.01, +1.89 %: the thin-shell formula's
     // error at finite thickness, not the mesh's
-    let (inner, outer) = (0.99, 1.01);
-    let mesh = spherical_shell_quarter(inner, outer, 1, 64).unwrap();
-    let p = Problem::new(
-        mesh,
-        NeoHookean::new(1.0),
-        &[("axis", 0), ("symmetry", 1)],
-        "outer",
-    )
-    .unwrap()
-    .with_pressure_control();
-    let t_over_r = (outer - inner) / (0.5 * (outer + inner));
-    let p_cr = 4.0 * t_over_r * t_over_r;
+    let (p, p_cr) = thin_sphere().unwrap();
     for n in [0, 2, 4, 8] {
-        let pc = critical(&p, n, 0.5 * p_cr, 1.5 * p_cr);
+        let pc = thin_sphere_critical(&p, n, 0.5 * p_cr, 1.5 * p_cr).unwrap();
         eprintln!(
             "n = {n}: critical external pressure {pc:.6e} mu, classical {p_cr:.6e} ({:+.2} %)",
             100.0 * (pc / p_cr - 1.0)
@@ -134,18 +85,8 @@ fn the_unstable_harmonic_modes_match_the_dense_eigenproblem() {
     // negative modes; the subspace iteration on the sparse factor must find
     // the inertia's count, the dense restricted eigenvalues and a global
     // (not mesh-scale) shape
-    let (inner, outer) = (0.99, 1.01);
-    let mesh = spherical_shell_quarter(inner, outer, 1, 64).unwrap();
-    let p = Problem::new(
-        mesh,
-        NeoHookean::new(1.0),
-        &[("axis", 0), ("symmetry", 1)],
-        "outer",
-    )
-    .unwrap()
-    .with_pressure_control();
-    let t_over_r = (outer - inner) / (0.5 * (outer + inner));
-    let p_ext = 1.1 * 4.0 * t_over_r * t_over_r;
+    let (p, p_cr) = thin_sphere().unwrap();
+    let p_ext = 1.1 * p_cr;
     let (s, _, _) = newton(&p, &p.reference_state(), -p_ext, &Default::default()).unwrap();
     let n = 4;
     let inertia = harmonic_inertia(&p, &s, -p_ext, n, &mut SparseLblt::default()).unwrap();
@@ -170,5 +111,44 @@ fn the_unstable_harmonic_modes_match_the_dense_eigenproblem() {
         );
         assert!(m.residual < 1e-5, "residual {}", m.residual);
         assert!(!m.local, "participation {}", m.participation);
+    }
+}
+
+#[test]
+fn the_array_shell_tilts_before_its_pressure_limit_and_its_saddle_is_not_a_3d_saddle() {
+    // the array's double shell (H = 15 mm, T = 2 mm per half) on 16 x 2:
+    // the volume path goes unstable to the global n = 1 mode just before
+    // the pressure minimum (within 1 % in p; -5.68 ml against -6.00 ml on
+    // 0.04 ml steps, example harmonic_limit) and stays so through the
+    // saddle; the stable states are stable to every n <= 12
+    let mut p = DoubleShellParams::default();
+    p.mesh.n_along = 16;
+    p.mesh.n_through = 2;
+    let mut shell = DoubleShell::new(p).unwrap();
+    let params = AnalysisParams {
+        mep: false,
+        harmonics: 12,
+        ..AnalysisParams::default()
+    };
+    let a = analyse_double(&mut shell, &params).unwrap().analysis;
+    assert_eq!(a.harmonics_checked, (1..=12).collect::<Vec<_>>());
+    let first = a.first_nonaxisymmetric_instability.expect("an instability");
+    eprintln!("{first:?}; p_min {:?}", a.p_min_pa);
+    assert_eq!(first.n, 1);
+    assert!(!first.mesh_scale && first.participation > 0.1);
+    assert_eq!(first.leg, 0);
+    let p_min = a.p_min_pa.unwrap();
+    assert!(
+        (first.p_pa / p_min - 1.0).abs() < 0.01,
+        "{} vs {p_min}",
+        first.p_pa
+    );
+    assert_eq!(a.barrier_saddle_3d, Some(false));
+    for s in &a.stationary {
+        let h = s.unstable_harmonics.as_ref().unwrap();
+        match s.kind {
+            shell::analysis::StationaryKind::Minimum => assert!(h.is_empty(), "{h:?}"),
+            _ => assert!(h.iter().any(|x| x.n == 1 && x.global == Some(1)), "{h:?}"),
+        }
     }
 }

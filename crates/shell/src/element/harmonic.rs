@@ -86,44 +86,106 @@ pub fn gradient_amplitude(k: usize, nv: f64, dn: [f64; 2], radius: f64, n: usize
     g
 }
 
-/// The harmonic-`n` tangent of one element at the axisymmetric state
-/// `(u, p)` (module docs).
-pub fn harmonic_tangent<M: Material>(
+/// The part of a Gauss point's harmonic tangent that does not depend on
+/// `n`: geometry, shape functions, the mixed tangent and the cofactor.
+#[derive(Debug, Clone)]
+pub struct HarmonicPoint {
+    /// Quadrature weight times the reference radius (`theta` excluded).
+    pub weight: f64,
+    /// Reference radius.
+    pub radius: f64,
+    /// Shape values.
+    pub n: [f64; 9],
+    /// Shape gradients in `(R, Z)`.
+    pub dnx: [[f64; 2]; 9],
+    /// Pressure basis.
+    pub pressure_basis: [f64; PRESSURE_DOFS],
+    /// Mixed tangent at the point's pressure (flattened `3 i + J`).
+    pub a4: [[f64; 9]; 9],
+    /// Cofactor of `F`.
+    pub cof: [[f64; 3]; 3],
+}
+
+/// The `n`-independent data of the Gauss points of one element at the
+/// axisymmetric state `(u, p)`.
+pub fn harmonic_points<M: Material>(
     material: &M,
     x_ref: &[[f64; 2]; 9],
     u: &[[f64; 2]; 9],
     p: &[f64; PRESSURE_DOFS],
-    n: usize,
     element: usize,
-) -> Result<HarmonicOutput, ShellError> {
+) -> Result<Vec<HarmonicPoint>, ShellError> {
+    Ok(gauss_points(x_ref, u, element)?
+        .into_iter()
+        .map(|gp| {
+            let pn = gp.pressure_basis;
+            let pressure = p[0] + p[1] * pn[1] + p[2] * pn[2];
+            HarmonicPoint {
+                weight: gp.weight * gp.radius,
+                radius: gp.radius,
+                n: gp.n,
+                dnx: gp.dnx,
+                pressure_basis: pn,
+                a4: material.mixed_tangent(&gp.f, pressure),
+                cof: cofactor(&gp.f),
+            }
+        })
+        .collect())
+}
+
+/// The nonzero entries of [`gradient_amplitude`] (at most 4): flattened
+/// index and value.
+fn sparse_amplitude(k: usize, nv: f64, dn: [f64; 2], radius: f64, n: usize) -> [(usize, f64); 4] {
+    let nf = n as f64;
+    match k {
+        0 => [
+            (0, dn[0]),
+            (1, dn[1]),
+            (2, -nf * nv / radius),
+            (8, nv / radius),
+        ],
+        1 => [(3, dn[0]), (4, dn[1]), (5, -nf * nv / radius), (5, 0.0)],
+        _ => [
+            (6, dn[0]),
+            (7, dn[1]),
+            (2, -nv / radius),
+            (8, nf * nv / radius),
+        ],
+    }
+}
+
+/// The harmonic-`n` tangent of one element from its [`harmonic_points`].
+pub fn harmonic_tangent_at(points: &[HarmonicPoint], n: usize) -> HarmonicOutput {
     let mut out = HarmonicOutput {
         k_uu: [[0.0; HARMONIC_DOFS]; HARMONIC_DOFS],
         k_up: [[0.0; PRESSURE_DOFS]; HARMONIC_DOFS],
     };
     let theta = theta_weight(n);
-    for gp in gauss_points(x_ref, u, element)? {
+    for gp in points {
+        let w = gp.weight * theta;
         let pn = gp.pressure_basis;
-        let pressure = p[0] + p[1] * pn[1] + p[2] * pn[2];
-        let w = gp.weight * theta * gp.radius;
-        let a4 = material.mixed_tangent(&gp.f, pressure);
-        let cof = cofactor(&gp.f);
-        let b: [[f64; 9]; HARMONIC_DOFS] = std::array::from_fn(|d| {
+        let b: [[(usize, f64); 4]; HARMONIC_DOFS] = std::array::from_fn(|d| {
             let node = d / 3;
-            gradient_amplitude(d % 3, gp.n[node], gp.dnx[node], gp.radius, n)
+            sparse_amplitude(d % 3, gp.n[node], gp.dnx[node], gp.radius, n)
         });
         for (d, bd) in b.iter().enumerate() {
-            let c: f64 = (0..9).map(|ij| cof[ij / 3][ij % 3] * bd[ij]).sum();
+            let c: f64 = bd.iter().map(|&(ij, v)| gp.cof[ij / 3][ij % 3] * v).sum();
             for q in 0..PRESSURE_DOFS {
                 out.k_up[d][q] -= w * c * pn[q];
             }
         }
         for d1 in 0..HARMONIC_DOFS {
-            let nz: Vec<usize> = (0..9).filter(|&i| b[d1][i] != 0.0).collect();
-            let t: [f64; 9] = std::array::from_fn(|kl| {
-                w * nz.iter().map(|&ij| b[d1][ij] * a4[ij][kl]).sum::<f64>()
-            });
+            let mut t = [0.0; 9];
+            for &(ij, v) in &b[d1] {
+                if v != 0.0 {
+                    let row = &gp.a4[ij];
+                    for kl in 0..9 {
+                        t[kl] += w * v * row[kl];
+                    }
+                }
+            }
             for d2 in d1..HARMONIC_DOFS {
-                out.k_uu[d1][d2] += (0..9).map(|kl| t[kl] * b[d2][kl]).sum::<f64>();
+                out.k_uu[d1][d2] += b[d2].iter().map(|&(kl, v)| t[kl] * v).sum::<f64>();
             }
         }
     }
@@ -132,7 +194,257 @@ pub fn harmonic_tangent<M: Material>(
             out.k_uu[d1][d2] = out.k_uu[d2][d1];
         }
     }
-    Ok(out)
+    out
+}
+
+/// One element's harmonic tangents for every `n` at once. The amplitudes
+/// are affine in `n` (`dF = B0 + n B1`: `n` enters only `dF_rT`, `dF_zT`
+/// and `dF_tT`), so `K_n / theta_n = K0 + n K1 + n^2 K2` and
+/// `K_n,up / theta_n = U0 + n U1`, each part integrated once.
+#[derive(Debug, Clone)]
+pub struct HarmonicParts {
+    k: [[[f64; HARMONIC_DOFS]; HARMONIC_DOFS]; 3],
+    up: [[[f64; PRESSURE_DOFS]; HARMONIC_DOFS]; 2],
+}
+
+impl HarmonicParts {
+    /// The parts from the element's [`harmonic_points`].
+    pub fn new(points: &[HarmonicPoint]) -> Self {
+        let mut k = [[[0.0; HARMONIC_DOFS]; HARMONIC_DOFS]; 3];
+        let mut up = [[[0.0; PRESSURE_DOFS]; HARMONIC_DOFS]; 2];
+        for gp in points {
+            let w = gp.weight;
+            let pn = gp.pressure_basis;
+            // B0 (n = 0) and the single entry of B1 of every dof
+            let b0: [[(usize, f64); 4]; HARMONIC_DOFS] = std::array::from_fn(|d| {
+                let node = d / 3;
+                sparse_amplitude(d % 3, gp.n[node], gp.dnx[node], gp.radius, 0)
+            });
+            let b1: [(usize, f64); HARMONIC_DOFS] = std::array::from_fn(|d| {
+                let v = gp.n[d / 3] / gp.radius;
+                match d % 3 {
+                    0 => (2, -v),
+                    1 => (5, -v),
+                    _ => (8, v),
+                }
+            });
+            for d in 0..HARMONIC_DOFS {
+                let c0: f64 = b0[d]
+                    .iter()
+                    .map(|&(ij, v)| gp.cof[ij / 3][ij % 3] * v)
+                    .sum();
+                let (ij, v) = b1[d];
+                let c1 = gp.cof[ij / 3][ij % 3] * v;
+                for q in 0..PRESSURE_DOFS {
+                    up[0][d][q] -= w * c0 * pn[q];
+                    up[1][d][q] -= w * c1 * pn[q];
+                }
+            }
+            for d1 in 0..HARMONIC_DOFS {
+                let mut t0 = [0.0; 9];
+                for &(ij, v) in &b0[d1] {
+                    if v != 0.0 {
+                        for (t, a) in t0.iter_mut().zip(&gp.a4[ij]) {
+                            *t += w * v * a;
+                        }
+                    }
+                }
+                let (ij1, v1) = b1[d1];
+                let t1: [f64; 9] = std::array::from_fn(|kl| w * v1 * gp.a4[ij1][kl]);
+                for d2 in d1..HARMONIC_DOFS {
+                    let (kl1, u1) = b1[d2];
+                    let mut s00 = 0.0;
+                    let mut s10 = 0.0;
+                    for &(kl, u) in &b0[d2] {
+                        s00 += t0[kl] * u;
+                        s10 += t1[kl] * u;
+                    }
+                    k[0][d1][d2] += s00;
+                    k[1][d1][d2] += t0[kl1] * u1 + s10;
+                    k[2][d1][d2] += t1[kl1] * u1;
+                }
+            }
+        }
+        for part in &mut k {
+            for d1 in 0..HARMONIC_DOFS {
+                for d2 in 0..d1 {
+                    part[d1][d2] = part[d2][d1];
+                }
+            }
+        }
+        Self { k, up }
+    }
+
+    /// The harmonic-`n` tangent.
+    pub fn tangent(&self, n: usize) -> HarmonicOutput {
+        let theta = theta_weight(n);
+        let nf = n as f64;
+        let (c1, c2) = (theta * nf, theta * nf * nf);
+        let mut out = HarmonicOutput {
+            k_uu: [[0.0; HARMONIC_DOFS]; HARMONIC_DOFS],
+            k_up: [[0.0; PRESSURE_DOFS]; HARMONIC_DOFS],
+        };
+        for d1 in 0..HARMONIC_DOFS {
+            for d2 in 0..HARMONIC_DOFS {
+                out.k_uu[d1][d2] =
+                    theta * self.k[0][d1][d2] + c1 * self.k[1][d1][d2] + c2 * self.k[2][d1][d2];
+            }
+            for q in 0..PRESSURE_DOFS {
+                out.k_up[d1][q] = theta * self.up[0][d1][q] + c1 * self.up[1][d1][q];
+            }
+        }
+        out
+    }
+}
+
+/// The harmonic-`n` tangent of one element at the axisymmetric state
+/// `(u, p)` (module docs): [`harmonic_tangent_at`] of [`harmonic_points`].
+pub fn harmonic_tangent<M: Material>(
+    material: &M,
+    x_ref: &[[f64; 2]; 9],
+    u: &[[f64; 2]; 9],
+    p: &[f64; PRESSURE_DOFS],
+    n: usize,
+    element: usize,
+) -> Result<HarmonicOutput, ShellError> {
+    Ok(harmonic_tangent_at(
+        &harmonic_points(material, x_ref, u, p, element)?,
+        n,
+    ))
+}
+
+/// A distorted, curved element; `r0` shifts it radially (0: on the axis).
+fn geometry(r0: f64) -> [[f64; 2]; 9] {
+    let mut x = [[0.0; 2]; 9];
+    for j in 0..3 {
+        for i in 0..3 {
+            let (s, t) = (i as f64 * 0.5, j as f64 * 0.5);
+            let bump = 0.04 * (s * (1.0 - s)) * (1.0 + t);
+            x[i + 3 * j] = [
+                r0 + s * (1.0 + 0.2 * t) + 0.1 * t * s,
+                t * 0.9 + 0.15 * s + bump,
+            ];
+        }
+    }
+    x
+}
+
+fn base_state(on_axis: bool) -> ([[f64; 2]; 9], [f64; 3]) {
+    let mut u = [[0.0; 2]; 9];
+    for (a, ua) in u.iter_mut().enumerate() {
+        let s = a as f64;
+        *ua = [0.05 * (0.7 * s).sin(), -0.04 * (1.3 * s).cos()];
+        if on_axis && a % 3 == 0 {
+            ua[0] = 0.0;
+        }
+    }
+    (u, [1.3, -0.2, 0.15])
+}
+
+/// The 3D mixed energy of the element at the base state plus `eps`
+/// times the harmonic perturbation `(dq, dp)`, by the trapezoidal rule in
+/// `theta` on `m` points (exact for the trigonometric polynomials of
+/// the second variation when `m > 4 n`).
+#[allow(clippy::too_many_arguments)]
+fn energy_3d(
+    mat: &crate::material::NeoHookean,
+    x: &[[f64; 2]; 9],
+    u: &[[f64; 2]; 9],
+    p: &[f64; 3],
+    n: usize,
+    dq: &[f64; HARMONIC_DOFS],
+    dp: &[f64; 3],
+    eps: f64,
+) -> Result<f64, ShellError> {
+    let m = 4 * n + 8;
+    let mut e = 0.0;
+    for gp in gauss_points(x, u, 0)? {
+        let pn = gp.pressure_basis;
+        for k in 0..m {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
+            let (c, s) = ((n as f64 * th).cos(), (n as f64 * th).sin());
+            let mut f = gp.f;
+            for d in 0..HARMONIC_DOFS {
+                let g = gradient_amplitude(d % 3, gp.n[d / 3], gp.dnx[d / 3], gp.radius, n);
+                for ij in 0..9 {
+                    let cosine = matches!(ij, 0 | 1 | 3 | 4 | 8);
+                    // the sine amplitudes of a c dof carry sin; at n = 0
+                    // the torsion c is uniform in theta
+                    let factor = if n == 0 {
+                        if d % 3 == 2 {
+                            1.0
+                        } else if cosine {
+                            c
+                        } else {
+                            s
+                        }
+                    } else if cosine {
+                        c
+                    } else {
+                        s
+                    };
+                    f[ij / 3][ij % 3] += eps * dq[d] * g[ij] * factor;
+                }
+            }
+            let pressure = (0..3)
+                .map(|q| (p[q] + eps * dp[q] * c) * pn[q])
+                .sum::<f64>();
+            e += gp.weight
+                * gp.radius
+                * (2.0 * std::f64::consts::PI / m as f64)
+                * mat.mixed_energy(&f, pressure);
+        }
+    }
+    Ok(e)
+}
+
+/// The check of the module's tangent against the 3D energy (issue 19):
+/// on a distorted, curved element off and on the axis, for `n = 1, 2, 5`,
+/// the second difference of the element's 3D mixed energy (trapezoidal in
+/// `theta` on `4 n + 8` points, exact for the second variation's
+/// trigonometric polynomials) along a harmonic perturbation of the
+/// displacements and pressures against the quadratic form of `K_n`: the
+/// largest relative difference.
+pub fn second_difference_error() -> Result<f64, ShellError> {
+    let mat = crate::material::NeoHookean::new(1.0);
+    let mut worst = 0.0_f64;
+    for (r0, on_axis) in [(0.3, false), (0.0, true)] {
+        let x = geometry(r0);
+        let (u, p) = base_state(on_axis);
+        for n in [1, 2, 5] {
+            let k = harmonic_tangent(&mat, &x, &u, &p, n, 0)?;
+            let mut dq: [f64; HARMONIC_DOFS] =
+                std::array::from_fn(|d| 0.3 * ((d as f64) * 1.7 + 0.4).sin());
+            if on_axis {
+                // regular on the axis: n = 1 moves the axis laterally
+                // (b = 0, a = -c), n >= 2 not at all
+                for a in (0..9).filter(|a| a % 3 == 0) {
+                    dq[3 * a + 1] = 0.0;
+                    if n == 1 {
+                        dq[3 * a + 2] = -dq[3 * a];
+                    } else {
+                        dq[3 * a] = 0.0;
+                        dq[3 * a + 2] = 0.0;
+                    }
+                }
+            }
+            let dp = [0.2, -0.1, 0.05];
+            let mut quad = 0.0;
+            for i in 0..HARMONIC_DOFS {
+                for j in 0..HARMONIC_DOFS {
+                    quad += dq[i] * k.k_uu[i][j] * dq[j];
+                }
+                for q in 0..PRESSURE_DOFS {
+                    quad += 2.0 * dq[i] * k.k_up[i][q] * dp[q];
+                }
+            }
+            let h = 1e-4;
+            let e = |eps: f64| energy_3d(&mat, &x, &u, &p, n, &dq, &dp, eps);
+            let fd = (e(h)? - 2.0 * e(0.0)? + e(-h)?) / (h * h);
+            worst = worst.max((fd - quad).abs() / quad.abs());
+        }
+    }
+    Ok(worst)
 }
 
 #[cfg(test)]
@@ -141,137 +453,40 @@ mod tests {
     use super::*;
     use crate::material::NeoHookean;
 
-    /// A distorted, curved element; `r0` shifts it radially (0: on the axis).
-    fn geometry(r0: f64) -> [[f64; 2]; 9] {
-        let mut x = [[0.0; 2]; 9];
-        for j in 0..3 {
-            for i in 0..3 {
-                let (s, t) = (i as f64 * 0.5, j as f64 * 0.5);
-                let bump = 0.04 * (s * (1.0 - s)) * (1.0 + t);
-                x[i + 3 * j] = [
-                    r0 + s * (1.0 + 0.2 * t) + 0.1 * t * s,
-                    t * 0.9 + 0.15 * s + bump,
-                ];
-            }
-        }
-        x
-    }
-
-    fn base_state(on_axis: bool) -> ([[f64; 2]; 9], [f64; 3]) {
-        let mut u = [[0.0; 2]; 9];
-        for (a, ua) in u.iter_mut().enumerate() {
-            let s = a as f64;
-            *ua = [0.05 * (0.7 * s).sin(), -0.04 * (1.3 * s).cos()];
-            if on_axis && a % 3 == 0 {
-                ua[0] = 0.0;
-            }
-        }
-        (u, [1.3, -0.2, 0.15])
-    }
-
-    /// The 3D mixed energy of the element at the base state plus `eps`
-    /// times the harmonic perturbation `(dq, dp)`, by the trapezoidal rule in
-    /// `theta` on `m` points (exact for the trigonometric polynomials of
-    /// the second variation when `m > 4 n`).
-    #[allow(clippy::too_many_arguments)]
-    fn energy_3d(
-        mat: &NeoHookean,
-        x: &[[f64; 2]; 9],
-        u: &[[f64; 2]; 9],
-        p: &[f64; 3],
-        n: usize,
-        dq: &[f64; HARMONIC_DOFS],
-        dp: &[f64; 3],
-        eps: f64,
-    ) -> f64 {
-        let m = 4 * n + 8;
-        let mut e = 0.0;
-        for gp in gauss_points(x, u, 0).unwrap() {
-            let pn = gp.pressure_basis;
-            for k in 0..m {
-                let th = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
-                let (c, s) = ((n as f64 * th).cos(), (n as f64 * th).sin());
-                let mut f = gp.f;
-                for d in 0..HARMONIC_DOFS {
-                    let g = gradient_amplitude(d % 3, gp.n[d / 3], gp.dnx[d / 3], gp.radius, n);
-                    for ij in 0..9 {
-                        let cosine = matches!(ij, 0 | 1 | 3 | 4 | 8);
-                        // the sine amplitudes of a c dof carry sin; at n = 0
-                        // the torsion c is uniform in theta
-                        let factor = if n == 0 {
-                            if d % 3 == 2 {
-                                1.0
-                            } else if cosine {
-                                c
-                            } else {
-                                s
-                            }
-                        } else if cosine {
-                            c
-                        } else {
-                            s
-                        };
-                        f[ij / 3][ij % 3] += eps * dq[d] * g[ij] * factor;
+    #[test]
+    fn the_parts_in_n_give_every_harmonic_tangent() {
+        let mat = NeoHookean::new(1.0);
+        for on_axis in [false, true] {
+            let x = geometry(if on_axis { 0.0 } else { 0.4 });
+            let (u, p) = base_state(on_axis);
+            let points = harmonic_points(&mat, &x, &u, &p, 0).unwrap();
+            let parts = HarmonicParts::new(&points);
+            for n in 0..=7 {
+                let direct = harmonic_tangent_at(&points, n);
+                let fast = parts.tangent(n);
+                let scale = direct
+                    .k_uu
+                    .iter()
+                    .flatten()
+                    .fold(0.0_f64, |m, v| m.max(v.abs()));
+                for d1 in 0..HARMONIC_DOFS {
+                    for d2 in 0..HARMONIC_DOFS {
+                        let e = (direct.k_uu[d1][d2] - fast.k_uu[d1][d2]).abs();
+                        assert!(e < 1e-12 * scale, "n = {n} ({d1}, {d2}): {e}");
+                    }
+                    for q in 0..PRESSURE_DOFS {
+                        let e = (direct.k_up[d1][q] - fast.k_up[d1][q]).abs();
+                        assert!(e < 1e-12 * scale, "n = {n} up ({d1}, {q}): {e}");
                     }
                 }
-                let pressure = (0..3)
-                    .map(|q| (p[q] + eps * dp[q] * c) * pn[q])
-                    .sum::<f64>();
-                e += gp.weight
-                    * gp.radius
-                    * (2.0 * std::f64::consts::PI / m as f64)
-                    * mat.mixed_energy(&f, pressure);
             }
         }
-        e
     }
 
     #[test]
     fn second_difference_of_the_3d_energy_is_the_harmonic_quadratic_form() {
-        let mat = NeoHookean::new(1.0);
-        for (r0, on_axis) in [(0.3, false), (0.0, true)] {
-            let x = geometry(r0);
-            let (u, p) = base_state(on_axis);
-            for n in [1, 2, 5] {
-                let k = harmonic_tangent(&mat, &x, &u, &p, n, 0).unwrap();
-                let mut dq: [f64; HARMONIC_DOFS] =
-                    std::array::from_fn(|d| 0.3 * ((d as f64) * 1.7 + 0.4).sin());
-                if on_axis {
-                    // regular on the axis: n = 1 moves the axis laterally
-                    // (b = 0, a = -c), n >= 2 not at all
-                    for a in (0..9).filter(|a| a % 3 == 0) {
-                        dq[3 * a + 1] = 0.0;
-                        if n == 1 {
-                            dq[3 * a + 2] = -dq[3 * a];
-                        } else {
-                            dq[3 * a] = 0.0;
-                            dq[3 * a + 2] = 0.0;
-                        }
-                    }
-                }
-                let dp = [0.2, -0.1, 0.05];
-                let quad = {
-                    let mut s = 0.0;
-                    for i in 0..HARMONIC_DOFS {
-                        for j in 0..HARMONIC_DOFS {
-                            s += dq[i] * k.k_uu[i][j] * dq[j];
-                        }
-                        for q in 0..PRESSURE_DOFS {
-                            s += 2.0 * dq[i] * k.k_up[i][q] * dp[q];
-                        }
-                    }
-                    s
-                };
-                let h = 1e-4;
-                let e = |eps: f64| energy_3d(&mat, &x, &u, &p, n, &dq, &dp, eps);
-                let fd = (e(h) - 2.0 * e(0.0) + e(-h)) / (h * h);
-                let rel = (fd - quad).abs() / quad.abs();
-                assert!(
-                    rel < 1e-6,
-                    "n = {n}, r0 = {r0}: second difference {fd:e}, quadratic form {quad:e} ({rel:e})"
-                );
-            }
-        }
+        let rel = second_difference_error().unwrap();
+        assert!(rel < 1e-6, "largest relative difference {rel:e}");
     }
 
     #[test]

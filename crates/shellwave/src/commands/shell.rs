@@ -102,6 +102,11 @@ pub struct ShellArgs {
     /// skip the stability classification of every path point
     #[arg(long)]
     pub no_classify: bool,
+    /// check stability against the non-axisymmetric harmonics 1..=N at every
+    /// path point and stationary state (0: skip; harmonic_mode.csv and
+    /// harmonic_mode.png/svg draw the first unstable global mode)
+    #[arg(long, default_value_t = 12)]
+    pub harmonics: usize,
     /// also trace the deflation by pseudo-arc-length continuation through the
     /// volume limit points and along the unstable branches (arclength.csv)
     #[arg(long)]
@@ -259,6 +264,14 @@ pub struct ShellSummary {
     /// minima minus U natural, J)
     #[serde(rename = "mep_barrier_J")]
     pub mep_barrier_j: Option<f64>,
+    /// the harmonics n >= 1 checked (empty: none)
+    pub harmonics_checked: Vec<usize>,
+    /// the first point of the volume-controlled path unstable to a global
+    /// mode of some n >= 1, or null
+    pub first_nonaxisymmetric_instability: Option<shell::analysis::NonAxisymmetricOnset>,
+    /// the barrier's saddle is a 3D saddle (stable to every harmonic
+    /// checked); false: the 3D barrier is lower; null: not checked
+    pub barrier_saddle_3d: Option<bool>,
     /// continuation steps
     pub steps: usize,
     /// Newton iterations (and relaxation solves)
@@ -425,6 +438,38 @@ fn write_stationary(path: &Path, a: &ShellAnalysis) -> Result<()> {
             s.index.to_string(),
             format!("{:?}", s.kind).to_lowercase(),
             s.source.clone(),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// The first unstable harmonic mode: per node, its position in the state
+/// and the amplitudes of `(u_r cos, u_z cos, u_theta sin)(n theta)`.
+fn write_harmonic_mode(
+    path: &Path,
+    mesh: &shell::Mesh,
+    state: &shell::State,
+    mode: &shell::harmonics::HarmonicMode,
+) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record(["node", "r_m", "z_m", "n", "a_r", "b_z", "c_theta"])?;
+    for (k, ((x, u), m)) in mesh
+        .nodes
+        .iter()
+        .zip(&state.displacement)
+        .zip(&mode.shape)
+        .enumerate()
+    {
+        w.write_record([
+            k.to_string(),
+            format!("{:.9e}", x[0] + u[0]),
+            format!("{:.9e}", x[1] + u[1]),
+            mode.n.to_string(),
+            format!("{:.6e}", m[0]),
+            format!("{:.6e}", m[1]),
+            format!("{:.6e}", m[2]),
         ])?;
     }
     w.flush()?;
@@ -809,6 +854,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
         &AnalysisParams {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
+            harmonics: args.harmonics,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -825,6 +871,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
             analysis: &a,
             wall_s,
             arc_length: Some(&shell),
+            fe_mesh: &shell.problem.mesh,
             double: None,
             meridian: meridian_summary,
             tunable: None,
@@ -842,6 +889,8 @@ struct Report<'a> {
     wall_s: f64,
     /// the single shell, for `--arc-length`
     arc_length: Option<&'a SingleShell>,
+    /// the analysed FE mesh (the harmonic mode's drawing)
+    fe_mesh: &'a shell::Mesh,
     /// double-shell extras
     double: Option<DoubleSummary>,
     /// the user's meridian
@@ -904,6 +953,7 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
         analysis: a,
         wall_s,
         arc_length,
+        fe_mesh,
         double,
         meridian,
         tunable,
@@ -965,6 +1015,32 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
             }
         }
         plots(dir, a, &mut files)?;
+        if let (Some((state, mode)), Some(onset)) = (
+            &a.first_instability_mode,
+            &a.first_nonaxisymmetric_instability,
+        ) {
+            write_harmonic_mode(&dir.join("harmonic_mode.csv"), fe_mesh, state, mode)?;
+            files.push(dir.join("harmonic_mode.csv").display().to_string());
+            let title = format!(
+                "First non-axisymmetric instability: n = {} at dV = {:.3} ml, p = {:.1} Pa, \
+                 u_pole = {:.3} mm (volume control; participation {:.2}; mode exaggerated)",
+                mode.n,
+                onset.dv_m3 * 1e6,
+                onset.p_pa,
+                onset.u_pole_m * 1e3,
+                mode.participation
+            );
+            for f in crate::figures::mode::draw_harmonic_mode(
+                fe_mesh,
+                state,
+                mode,
+                &title,
+                0.15,
+                &dir.join("harmonic_mode"),
+            )? {
+                files.push(f.display().to_string());
+            }
+        }
         crate::output::write_json(
             &serde_json::json!({
                 "analysis": a,
@@ -993,6 +1069,9 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
         p_min_pa: a.p_min_pa,
         stationary: a.stationary.clone(),
         mep_barrier_j,
+        harmonics_checked: a.harmonics_checked.clone(),
+        first_nonaxisymmetric_instability: a.first_nonaxisymmetric_instability,
+        barrier_saddle_3d: a.barrier_saddle_3d,
         steps: a.steps,
         newton_iterations: a.newton_iterations,
         wall_s,
@@ -1066,6 +1145,22 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
                     if m.local { "mesh-scale" } else { "global" }
                 );
             }
+            if let Some(h) = s.unstable_harmonics.as_ref().filter(|h| !h.is_empty()) {
+                println!(
+                    "      unstable harmonics: {}{}",
+                    h.iter()
+                        .map(|x| match x.global {
+                            Some(g) => format!("n = {} ({} negative, {g} global)", x.n, x.negative),
+                            None => format!("n = {} ({} negative)", x.n, x.negative),
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    match s.saddle_3d {
+                        Some(false) => "; not a saddle of the 3D shell",
+                        _ => "",
+                    }
+                );
+            }
         }
         println!(
             "U_b = {} (U_b/(mu R H T) = {}), U_r = {} (U_r/(mu R H T) = {})",
@@ -1082,6 +1177,9 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
             pa(a.p_min_pa),
             mj(mep_barrier_j)
         );
+        if !a.harmonics_checked.is_empty() {
+            println!("{}", harmonics_line(a));
+        }
         println!(
             "{} steps, {} Newton iterations, {:.2} s",
             a.steps, a.newton_iterations, wall_s
@@ -1102,6 +1200,42 @@ fn report(args: &ShellArgs, r: Report<'_>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// One line on the harmonics: where the volume path first goes unstable
+/// to a global non-axisymmetric mode, and whether the barrier's saddle is a
+/// 3D saddle.
+fn harmonics_line(a: &ShellAnalysis) -> String {
+    let n_max = a.harmonics_checked.last().copied().unwrap_or(0);
+    let first = match &a.first_nonaxisymmetric_instability {
+        Some(o) => format!(
+            "first unstable to n = {} (global, participation {:.2}) at dV = {:.3} ml, p = {:.1} \
+             Pa, u_pole = {:.3} mm ({:?} branch)",
+            o.n,
+            o.participation,
+            o.dv_m3 * 1e6,
+            o.p_pa,
+            o.u_pole_m * 1e3,
+            o.branch
+        ),
+        None => "stable to every global harmonic mode".into(),
+    };
+    let pressure = a
+        .harmonic_onsets
+        .iter()
+        .find(|o| o.path == shell::analysis::Loading::Pressure)
+        .map_or(String::new(), |o| {
+            format!(
+                "; under pressure control at p = {:.1} Pa (n = {})",
+                o.p_pa, o.n
+            )
+        });
+    let saddle = match a.barrier_saddle_3d {
+        Some(true) => "; the barrier's saddle is a 3D saddle",
+        Some(false) => "; the barrier's saddle is NOT a 3D saddle (the 3D barrier is lower)",
+        None => "",
+    };
+    format!("harmonics 1..={n_max}: volume path {first}{pressure}{saddle}")
 }
 
 fn run_double(args: &ShellArgs) -> Result<()> {
@@ -1143,6 +1277,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
         &AnalysisParams {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
+            harmonics: args.harmonics,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -1172,6 +1307,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
             analysis: &d.analysis,
             wall_s,
             arc_length: None,
+            fe_mesh: &shell.problem.mesh,
             double: Some(extra),
             meridian: None,
             tunable: None,
@@ -1241,6 +1377,7 @@ fn run_tunable(args: &ShellArgs) -> Result<()> {
         &AnalysisParams {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
+            harmonics: args.harmonics,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -1268,6 +1405,7 @@ fn run_tunable(args: &ShellArgs) -> Result<()> {
             analysis: &t.analysis,
             wall_s,
             arc_length: None,
+            fe_mesh: &shell.problem.mesh,
             double: None,
             meridian: None,
             tunable: Some(extra),

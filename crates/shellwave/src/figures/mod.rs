@@ -8,6 +8,7 @@ pub mod chain;
 pub mod detail;
 pub mod double;
 pub mod fe_array;
+pub mod mode;
 pub mod shell;
 pub mod shell_maps;
 pub mod theory;

@@ -32,6 +32,8 @@
 
 use std::time::Instant;
 
+pub mod harmonic;
+
 use serde::{Deserialize, Serialize};
 
 use crate::assembly::{Problem, State};
@@ -979,7 +981,7 @@ pub struct VerificationCase {
 }
 
 impl VerificationCase {
-    fn new(
+    pub(crate) fn new(
         name: &str,
         quantity: &str,
         value: f64,
@@ -1004,7 +1006,13 @@ impl VerificationCase {
         }
     }
 
-    fn error(name: &str, quantity: &str, bound: Bound, tolerance: f64, e: &ShellError) -> Self {
+    pub(crate) fn error(
+        name: &str,
+        quantity: &str,
+        bound: Bound,
+        tolerance: f64,
+        e: &ShellError,
+    ) -> Self {
         Self::new(
             name,
             quantity,
@@ -1507,6 +1515,8 @@ pub fn run_report(quick: bool) -> VerificationReport {
             None
         }
     };
+
+    cases.extend(harmonic::harmonic_cases(quick));
 
     VerificationReport {
         quick,

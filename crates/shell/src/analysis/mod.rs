@@ -48,6 +48,10 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod harmonic;
+
+pub use harmonic::{HarmonicInstability, Loading, NonAxisymmetricOnset};
+
 use crate::assembly::{Problem, State};
 use crate::constraints::RimSupport;
 use crate::continuation::snap::{trace_volume_legs, SnapPathParams, VolumePath};
@@ -94,6 +98,11 @@ pub struct PathRecord {
     pub stable: Option<bool>,
     /// The shell arrives here by a snap from the previous point.
     pub snap: bool,
+    /// The lowest harmonic `n >= 1` with a negative mode here (mesh-scale
+    /// modes included; [`harmonic`]), when checked; `None` also where all
+    /// are stable.
+    #[serde(default)]
+    pub unstable_harmonic: Option<usize>,
 }
 
 /// Kind of a stationary state at `p = 0`.
@@ -133,6 +142,15 @@ pub struct StationaryState {
     pub modes: Vec<crate::stability::Mode>,
     /// Where it was found.
     pub source: String,
+    /// The unstable harmonics `n >= 1` ([`harmonic`]), when checked (empty:
+    /// stable to every harmonic checked).
+    #[serde(default)]
+    pub unstable_harmonics: Option<Vec<HarmonicInstability>>,
+    /// For a saddle, when its harmonics were checked and classified: it is
+    /// a saddle of the 3D problem (no global mode of any `n >= 1` is
+    /// unstable). `false`: the 3D barrier is lower.
+    #[serde(default)]
+    pub saddle_3d: Option<bool>,
 }
 
 /// One point of an energy landscape (FE signs).
@@ -164,8 +182,18 @@ pub struct AnalysisParams {
     /// them as global or mesh-scale (default true; dense, about a second
     /// per state with a negative eigenvalue).
     pub modes: bool,
+    /// Check the harmonics `1..=harmonics` at every path point and
+    /// stationary state ([`harmonic`]; 0, the default: not checked;
+    /// `shellwave shell` checks 12). About the path's own time again on
+    /// two cores.
+    #[serde(default = "default_harmonics")]
+    pub harmonics: usize,
     /// Newton settings.
     pub newton: NewtonParams,
+}
+
+fn default_harmonics() -> usize {
+    0
 }
 
 impl Default for AnalysisParams {
@@ -176,6 +204,7 @@ impl Default for AnalysisParams {
             classify_path: true,
             mep: true,
             modes: true,
+            harmonics: default_harmonics(),
             newton: NewtonParams::default(),
         }
     }
@@ -228,6 +257,27 @@ pub struct ShellAnalysis {
     pub notes: Vec<String>,
     /// Wall time of each phase (label, s).
     pub timings: Vec<(String, f64)>,
+    /// The harmonics checked at every path point and stationary state
+    /// (empty: none; [`AnalysisParams::harmonics`]).
+    #[serde(default)]
+    pub harmonics_checked: Vec<usize>,
+    /// The first point of the experiment's (volume-controlled) path where a
+    /// global mode of some `n >= 1` is unstable ([`harmonic`]), if any.
+    #[serde(default)]
+    pub first_nonaxisymmetric_instability: Option<NonAxisymmetricOnset>,
+    /// Every onset found: the first global one under volume and under
+    /// pressure control, the first point unstable to mesh-scale modes only.
+    #[serde(default)]
+    pub harmonic_onsets: Vec<NonAxisymmetricOnset>,
+    /// The barrier's saddle is a saddle of the 3D problem (stable to every
+    /// harmonic checked), when checked; `false`: the 3D barrier is lower
+    /// than `energy_barrier_j`.
+    #[serde(default)]
+    pub barrier_saddle_3d: Option<bool>,
+    /// The mode of [`Self::first_nonaxisymmetric_instability`] and the state
+    /// it is a mode of (for drawing); not serialised.
+    #[serde(skip)]
+    pub first_instability_mode: Option<(State, crate::harmonics::HarmonicMode)>,
     /// The lowest saddle's state (the barrier's), for restarts on other
     /// meshes ([`crate::shells::DoubleShell::transfer`]); not serialised.
     #[serde(skip)]
@@ -1180,6 +1230,7 @@ pub(crate) fn analyse_case(
                         energy_j: p.energy,
                         stable: None,
                         snap: false,
+                        unstable_harmonic: None,
                     }
                 })
                 .collect();
@@ -1238,6 +1289,7 @@ pub(crate) fn analyse_case(
             energy_j: p.energy,
             stable: None,
             snap,
+            unstable_harmonic: None,
         });
         states.push(b.path.states[i].clone());
     };
@@ -1271,6 +1323,7 @@ pub(crate) fn analyse_case(
             energy_j: ev.energy,
             stable: None,
             snap: true,
+            unstable_harmonic: None,
         };
         Some((record, s))
     };
@@ -1345,6 +1398,15 @@ pub(crate) fn analyse_case(
     observer.path(&path);
     lap("snaps", &mut timings);
     // 4. stationary states
+    let n_harmonics = match harmonic::supported(problem) {
+        Ok(()) => params.harmonics,
+        Err(why) => {
+            if params.harmonics > 0 {
+                notes.push(format!("harmonics not checked: {why}"));
+            }
+            0
+        }
+    };
     let mut stationary = Vec::new();
     let classify = |s: &State, source: String| -> Result<StationaryState, ShellError> {
         let v = problem.cavity_volume(s);
@@ -1363,16 +1425,33 @@ pub(crate) fn analyse_case(
         } else {
             (Vec::new(), None)
         };
+        let kind = kind_of(global_index.unwrap_or(st.free.negative));
+        let unstable_harmonics = if n_harmonics > 0 {
+            let mut scanner = crate::harmonics::HarmonicScanner::default();
+            let (h, _) =
+                harmonic::state_harmonics(problem, s, v, n_harmonics, params.modes, &mut scanner)?;
+            Some(h)
+        } else {
+            None
+        };
+        let saddle_3d = match (&unstable_harmonics, kind) {
+            (Some(h), StationaryKind::Saddle) if params.modes => {
+                Some(h.iter().all(|x| x.global == Some(0)))
+            }
+            _ => None,
+        };
         Ok(StationaryState {
             u_pole_m: monitor(s),
             dv_m3: v - v_ref,
             energy_j: ev.energy,
             index: st.free.negative,
             zero: st.free.zero,
-            kind: kind_of(global_index.unwrap_or(st.free.negative)),
+            kind,
             global_index,
             modes,
             source,
+            unstable_harmonics,
+            saddle_3d,
         })
     };
     stationary.push(classify(&reference, case.natural_source.into())?);
@@ -1828,18 +1907,49 @@ pub(crate) fn analyse_case(
 
     lap("extension", &mut timings);
     // stability of the path points under volume control
+    let mut pressure_stable: Vec<Option<bool>> = Vec::new();
     if params.classify_path {
         // one analyser: the symbolic factorisation is shared by all points
         let mut analyser = StabilityAnalyser::default();
         for (r, s) in path.iter_mut().zip(&path_states) {
             let v = v_ref + r.dv_m3;
-            if let Ok(st) = analyser.classify(problem, s, v) {
-                r.stable = Some(st.stable_controlled());
-            }
+            let st = analyser.classify(problem, s, v).ok();
+            r.stable = st.map(|st| st.stable_controlled());
+            pressure_stable.push(st.map(|st| st.stable_free()));
         }
     }
 
     lap("path stability", &mut timings);
+    // stability of the path points against the harmonics n >= 1
+    let mut harmonic_onsets = Vec::new();
+    let mut first_instability_mode = None;
+    if n_harmonics > 0 {
+        let found = harmonic::path_harmonics(
+            problem,
+            &path,
+            &path_states,
+            v_ref,
+            &pressure_stable,
+            n_harmonics,
+        )?;
+        for (r, lowest) in path.iter_mut().zip(&found.lowest) {
+            r.unstable_harmonic = *lowest;
+        }
+        if found.failures > 0 {
+            notes.push(format!(
+                "harmonics: {} path point(s) could not be factorised and were skipped",
+                found.failures
+            ));
+        }
+        harmonic_onsets = found.onsets;
+        first_instability_mode = found.first_mode;
+        lap("harmonics", &mut timings);
+    }
+    let first_nonaxisymmetric_instability = harmonic_onsets
+        .iter()
+        .find(|o| o.path == Loading::Volume && !o.mesh_scale)
+        .copied();
+    let barrier_saddle_3d = saddle.as_ref().and_then(|(_, s)| s.saddle_3d);
     let steps = [
         Some(&n_minus),
         Some(&n_plus),
@@ -1883,6 +1993,11 @@ pub(crate) fn analyse_case(
         notes,
         timings,
         saddle_state,
+        harmonics_checked: (1..=n_harmonics).collect(),
+        first_nonaxisymmetric_instability,
+        harmonic_onsets,
+        barrier_saddle_3d,
+        first_instability_mode,
     })
 }
 
