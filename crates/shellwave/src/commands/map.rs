@@ -97,6 +97,12 @@ pub struct MapArgs {
     /// Recompute the points recorded as `failed` in an existing map.csv
     #[arg(long)]
     pub retry_failed: bool,
+    /// Check every point's path against the non-axisymmetric harmonics
+    /// 1..=N (0: skip, the default; about doubles the time per point) and
+    /// draw map_harmonics: where a non-axisymmetric bifurcation precedes the
+    /// axisymmetric snap
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub harmonics: usize,
     /// Print one JSON summary object on stdout
     #[arg(long)]
     pub json: bool,
@@ -162,6 +168,21 @@ pub struct MapRecord {
     pub steps: usize,
     /// Newton iterations.
     pub newton_iterations: usize,
+    /// The harmonic of the first global non-axisymmetric instability on
+    /// the volume-controlled path, when checked (`--harmonics`).
+    #[serde(default)]
+    pub harmonic_n: Option<usize>,
+    /// The cavity pressure there (Pa).
+    #[serde(default, rename = "harmonic_p_Pa")]
+    pub harmonic_p_pa: Option<f64>,
+    /// A non-axisymmetric bifurcation precedes the axisymmetric snap (the
+    /// first instability lies on the deflated natural branch, before its
+    /// volume limit), when checked.
+    #[serde(default)]
+    pub bifurcation_before_snap: Option<bool>,
+    /// The barrier's saddle is a 3D saddle, when checked.
+    #[serde(default)]
+    pub saddle_3d: Option<bool>,
     /// Wall time of the point (s).
     pub wall_s: f64,
     /// Notes of the analysis, or why the point is invalid or failed.
@@ -234,6 +255,8 @@ pub struct MapSettings {
     pub mesh: ShellMeshParams,
     /// Rim support.
     pub support: RimSupport,
+    /// Harmonics checked at every point (0: none).
+    pub harmonics: usize,
 }
 
 /// One grid point to analyse.
@@ -276,8 +299,14 @@ pub fn point_key(p: &MapPoint, s: &MapSettings) -> String {
         MapKind::Single => single_params(s, SingleShellParams::default().profile).material(),
         MapKind::Double => double_params(s, DoubleShellParams::default().profile).material(),
     };
+    // harmonics only when checked, so that the seeds' keys stay
+    let harmonics = if s.harmonics > 0 {
+        format!("|harmonics={}", s.harmonics)
+    } else {
+        String::new()
+    };
     format!(
-        "{kind}|H={}|{thickness}={}|R={}|S={}|mu={}|mesh={mesh}|{support}|{}",
+        "{kind}|H={}|{thickness}={}|R={}|S={}|mu={}|mesh={mesh}|{support}|{}{harmonics}",
         p.h,
         p.t,
         s.radius_m,
@@ -339,6 +368,10 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
         inverted_pole_m: None,
         steps: 0,
         newton_iterations: 0,
+        harmonic_n: None,
+        harmonic_p_pa: None,
+        bifurcation_before_snap: None,
+        saddle_3d: None,
         wall_s: 0.0,
         message: String::new(),
     };
@@ -355,6 +388,7 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
     let params = AnalysisParams {
         mep: false,
         classify_path: false,
+        harmonics: s.harmonics,
         ..Default::default()
     };
     let run = || -> Result<shell::ShellAnalysis, shell::ShellError> {
@@ -386,6 +420,16 @@ pub fn analyse_point(p: &MapPoint, s: &MapSettings) -> MapRecord {
             };
             rec.steps = a.steps;
             rec.newton_iterations = a.newton_iterations;
+            if !a.harmonics_checked.is_empty() {
+                let first = a.first_nonaxisymmetric_instability;
+                rec.harmonic_n = first.map(|o| o.n);
+                rec.harmonic_p_pa = first.map(|o| o.p_pa);
+                rec.bifurcation_before_snap =
+                    Some(first.is_some_and(|o| {
+                        o.leg == 0 && o.branch == shell::analysis::Branch::Natural
+                    }));
+                rec.saddle_3d = a.barrier_saddle_3d;
+            }
             rec.message = one_line(&a.notes.join("; "));
             // `analyse_single` reports "not bistable" both when the mirrored
             // shape relaxes back to the natural state (a monostable shell)
@@ -538,6 +582,7 @@ pub fn plan(args: &MapArgs) -> Result<MapPlan> {
             crate::commands::shell::Support::OuterEdge => RimSupport::OuterEdgeClamped,
             crate::commands::shell::Support::OnBase => RimSupport::RimOnBase,
         },
+        harmonics: args.harmonics,
     };
     let (axes, h, t) = match (&args.h_over_r, &args.t_over_r) {
         (Some(hr), Some(tr)) => (
@@ -801,6 +846,7 @@ mod tests {
                 ..ShellMeshParams::default()
             },
             support: RimSupport::ClampedRim,
+            harmonics: 0,
         };
         let p = MapPoint { h: 0.01, t: 0.002 };
         assert_eq!(

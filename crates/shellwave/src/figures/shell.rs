@@ -224,6 +224,7 @@ pub(crate) fn map_figure(
         out: dir.clone(),
         threads: None,
         retry_failed: false,
+        harmonics: 0,
         json: false,
     })?;
     let mut made = Made {

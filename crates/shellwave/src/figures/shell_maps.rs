@@ -188,6 +188,43 @@ pub fn draw_maps(
         &bistability(records, axes, kind, &grid, note),
         &out.join("map_bistability"),
     )?);
+    if records.iter().any(|r| r.bifurcation_before_snap.is_some()) {
+        // where a non-axisymmetric bifurcation precedes the axisymmetric
+        // snap: its pressure against the deflation limit's (1: at the limit)
+        let before: Vec<Vec<bool>> = grid
+            .cells
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|c| c.is_some_and(|r| r.bifurcation_before_snap == Some(true)))
+                    .collect()
+            })
+            .collect();
+        let harmonics = Heatmap::new(
+            format!(
+                "Non-axisymmetric bifurcation on the volume path: p at its onset / p_d,min, \
+                 {what} ({note})"
+            ),
+            xl,
+            yl,
+            grid.x.clone(),
+            grid.y.clone(),
+            grid.z(|r| match (r.harmonic_p_pa, r.p_min_pa) {
+                (Some(p), Some(pm)) if pm != 0.0 => Some(p / pm),
+                _ => None,
+            }),
+        )
+        .shade(
+            before,
+            "hatched: a non-axisymmetric bifurcation precedes the axisymmetric snap; blank: \
+             none found, not checked or failed",
+        )
+        .colorbar_label("p_onset / p_d,min");
+        files.extend(plot::render_heatmap(
+            &harmonics,
+            &out.join("map_harmonics"),
+        )?);
+    }
     Ok(files)
 }
 
