@@ -75,7 +75,7 @@ pub fn draw_harmonic_mode(
     // (1) the meridian section: theta = 0 (x > 0) and theta = pi (x < 0)
     let mut section =
         Figure::new("Meridian section (theta = 0 and pi)", "x (mm)", "z (mm)").legend(Legend::Best);
-    let sign_pi = if mode.n % 2 == 0 { 1.0 } else { -1.0 };
+    let sign_pi = if mode.n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let with_breaks = |f: &dyn Fn(usize) -> (f64, f64)| -> (Vec<f64>, Vec<f64>) {
         let (mut xs, mut ys) = (Vec::new(), Vec::new());
         for lp in &loops {
