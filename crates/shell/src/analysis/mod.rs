@@ -188,12 +188,20 @@ pub struct AnalysisParams {
     /// two cores.
     #[serde(default = "default_harmonics")]
     pub harmonics: usize,
+    /// With [`Self::harmonics`]: check every path point too (default
+    /// true); `false`: the stationary states only (a few seconds).
+    #[serde(default = "default_true")]
+    pub harmonics_along_path: bool,
     /// Newton settings.
     pub newton: NewtonParams,
 }
 
 fn default_harmonics() -> usize {
     0
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl Default for AnalysisParams {
@@ -205,6 +213,7 @@ impl Default for AnalysisParams {
             mep: true,
             modes: true,
             harmonics: default_harmonics(),
+            harmonics_along_path: true,
             newton: NewtonParams::default(),
         }
     }
@@ -1923,7 +1932,7 @@ pub(crate) fn analyse_case(
     // stability of the path points against the harmonics n >= 1
     let mut harmonic_onsets = Vec::new();
     let mut first_instability_mode = None;
-    if n_harmonics > 0 {
+    if n_harmonics > 0 && params.harmonics_along_path {
         let found = harmonic::path_harmonics(
             problem,
             &path,
@@ -1944,6 +1953,9 @@ pub(crate) fn analyse_case(
         harmonic_onsets = found.onsets;
         first_instability_mode = found.first_mode;
         lap("harmonics", &mut timings);
+    }
+    if n_harmonics > 0 && !params.harmonics_along_path {
+        notes.push("harmonics checked at the stationary states only, not along the path".into());
     }
     let first_nonaxisymmetric_instability = harmonic_onsets
         .iter()

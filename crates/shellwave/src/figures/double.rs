@@ -66,14 +66,28 @@ fn shell_params(h: f64, t_half: f64, mesh: ShellMeshParams) -> Result<DoubleShel
 
 /// The record file of one analysis: keyed on H, T_half (um) and the mesh
 /// (R, S and mu are this module's constants).
-fn cache_file(records: &Path, p: &DoubleShellParams) -> PathBuf {
+fn cache_file(records: &Path, p: &DoubleShellParams, along_path: bool) -> PathBuf {
     records.join(format!(
-        "double_H{:.0}um_Thalf{:.0}um_mesh{}_{}.json",
+        "double_H{:.0}um_Thalf{:.0}um_mesh{}_{}_h{HARMONICS}{}.json",
         p.profile.height * 1e6,
         p.profile.thickness * 1e6,
         p.mesh.tag(),
-        p.material().formulation_tag()
+        p.material().formulation_tag(),
+        if along_path { "p" } else { "s" }
     ))
+}
+
+/// The harmonics checked (at the stationary states; along the path too
+/// for figure 5).
+pub const HARMONICS: usize = 12;
+
+/// A caption clause on the harmonics of the barrier's saddle.
+pub fn saddle_text(a: &shell::ShellAnalysis) -> &'static str {
+    match a.barrier_saddle_3d {
+        Some(true) => ", its saddle a 3D saddle (n <= 12 stable)",
+        Some(false) => ", its saddle unstable to n = 1 (not a 3D saddle: the 3D barrier is lower)",
+        None => "",
+    }
 }
 
 /// The analysis of the double shell of half thickness `t_half` and height
@@ -85,9 +99,10 @@ fn analysis_for(
     records: &Path,
     mesh: ShellMeshParams,
     who: &str,
+    along_path: bool,
 ) -> Result<DoubleShellAnalysis> {
     let params = shell_params(h, t_half, mesh)?;
-    let file = cache_file(records, &params);
+    let file = cache_file(records, &params, along_path);
     crate::figures::recorded(&file, || {
         eprintln!(
             "{who}: FE analysis of the double shell H = {:.1} mm, T_half = {:.2} mm (T_total/R = {:.4})",
@@ -101,7 +116,9 @@ fn analysis_for(
             analyse_double(
                 &mut shell,
                 &AnalysisParams {
-                    classify_path: false,
+                    classify_path: along_path,
+                    harmonics: HARMONICS,
+                    harmonics_along_path: along_path,
                     ..AnalysisParams::default()
                 },
             )
@@ -141,7 +158,7 @@ pub fn fig3(out: &Path, detail: Detail) -> Result<Made> {
     let mut made = Made::default();
     let results: Vec<Result<DoubleShellAnalysis>> = FIG3_THICKNESSES
         .par_iter()
-        .map(|&(_, t)| analysis_for(H, t, &records, mesh, "fig3"))
+        .map(|&(_, t)| analysis_for(H, t, &records, mesh, "fig3", false))
         .collect();
     let mut fig = Figure::new(
         "Double shells, H/R = 0.59: energy landscapes",
@@ -191,9 +208,10 @@ pub fn fig3(out: &Path, detail: Detail) -> Result<Made> {
             d.half_travel_m,
         );
         caption.push(format!(
-            "{label}: H_d = {:.2} mm, U_b = {}, U_r = {}, U_stable = {:.2} mJ{}{}",
+            "{label}: H_d = {:.2} mm, U_b = {}{}, U_r = {}, U_stable = {:.2} mJ{}{}",
             d.half_travel_m * 1e3,
             mj(a.energy_barrier_j),
+            saddle_text(a),
             mj(a.energy_release_j),
             d.stable_energy_j * 1e3,
             if a.bistable { "" } else { ", not bistable" },
@@ -229,7 +247,7 @@ pub fn fig3(out: &Path, detail: Detail) -> Result<Made> {
 pub fn fig5(out: &Path, detail: Detail) -> Result<Made> {
     let records = out.join("records");
     let mesh = detail.double_mesh();
-    let res = analysis_for(H, FIG5_T_HALF, &records, mesh, "fig5");
+    let res = analysis_for(H, FIG5_T_HALF, &records, mesh, "fig5", true);
     let mut made = Made::default();
     if let Ok(d) = &res {
         made.number("H_d_m", d.half_travel_m);
@@ -312,6 +330,35 @@ pub fn fig5(out: &Path, detail: Detail) -> Result<Made> {
                 pv.push(Series::line("snap", sx.clone(), sp).dashed().color(6));
                 uv.push(Series::line("snap", sx, su).dashed().color(6));
             }
+            // where the path first goes unstable to a global harmonic n >= 1
+            let onset = a.first_nonaxisymmetric_instability.map(|o| {
+                pv.push(
+                    Series::markers(
+                        format!("unstable to n = {} from here (3D)", o.n),
+                        vec![o.dv_m3 * 1e6],
+                        vec![o.p_pa],
+                    )
+                    .color(3),
+                );
+                uv.push(
+                    Series::markers(
+                        format!("unstable to n = {} from here (3D)", o.n),
+                        vec![o.dv_m3 * 1e6],
+                        vec![(o.u_pole_m + h_d) * 1e3],
+                    )
+                    .color(3),
+                );
+                format!(
+                    " Harmonics n <= {HARMONICS}: the path goes unstable to the global n = {} mode \
+                     (an off-centre dimple) at dV = {:.2} ml, p = {:.0} Pa, on leg {}{}",
+                    o.n,
+                    o.dv_m3 * 1e6,
+                    o.p_pa,
+                    o.leg,
+                    saddle_text(a)
+                        .replace(", its saddle", "; the barrier's saddle")
+                )
+            });
             pv = pv.hline(0.0, "p = 0");
             uv = uv.hline(0.0, "flat");
             if a.path.is_empty() {
@@ -321,7 +368,7 @@ pub fn fig5(out: &Path, detail: Detail) -> Result<Made> {
             format!(
                 "FE, {}, mesh {} per half (uniform), mu = 83 kPa; volume control, dV = cavity \
                  volume change from the up state. H_d = {:.2} mm, p_max = {}, p_min = {}, U_b = {}, \
-                 U_r = {}. {} path points; {}.",
+                 U_r = {}. {} path points; {}.{}",
                 a.support,
                 Detail::mesh_text(&mesh),
                 h_d * 1e3,
@@ -338,7 +385,11 @@ pub fn fig5(out: &Path, detail: Detail) -> Result<Made> {
                     "no snap".to_string()
                 } else {
                     format!("snaps: {}", snaps.join("; "))
-                }
+                },
+                onset.map_or_else(
+                    || format!(" Harmonics n <= {HARMONICS}: no global instability on the path."),
+                    |t| format!("{t}.")
+                )
             )
         }
     };

@@ -39,10 +39,11 @@ fn analysis_for(
         ..SingleShellParams::default()
     };
     let file = records.join(format!(
-        "fig1_T{:.0}um_mesh{}_{}{tag}.json",
+        "fig1_T{:.0}um_mesh{}_{}{tag}_h{}s.json",
         t * 1e6,
         mesh.tag(),
-        params.material().formulation_tag()
+        params.material().formulation_tag(),
+        crate::figures::double::HARMONICS
     ));
     crate::figures::recorded(&file, || {
         let shell = SingleShell::new(params)?;
@@ -55,6 +56,8 @@ fn analysis_for(
             &shell,
             &AnalysisParams {
                 classify_path: false,
+                harmonics: crate::figures::double::HARMONICS,
+                harmonics_along_path: false,
                 ..AnalysisParams::default()
             },
         )?)
@@ -72,7 +75,12 @@ fn verdict_text(a: &ShellAnalysis) -> String {
         },
         a.inverted_search,
         match (a.energy_barrier_j, a.energy_release_j) {
-            (Some(b), Some(r)) => format!(", U_b = {:.3} mJ, U_r = {:.3} mJ", b * 1e3, r * 1e3),
+            (Some(b), Some(r)) => format!(
+                ", U_b = {:.3} mJ{}, U_r = {:.3} mJ",
+                b * 1e3,
+                crate::figures::double::saddle_text(a),
+                r * 1e3
+            ),
             (None, Some(r)) => format!(", U_b not found, U_r = {:.3} mJ", r * 1e3),
             _ => String::new(),
         }

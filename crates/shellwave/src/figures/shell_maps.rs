@@ -146,8 +146,8 @@ impl<'a> Grid<'a> {
     }
 }
 
-const SHADE_LABEL: &str =
-    "hatched: monostable; blank: self-intersecting geometry (T >= R^2/(6H)) or failed";
+const SHADE_LABEL: &str = "hatched: monostable; blank: self-intersecting geometry (T >= R^2/(6H)) \
+     or failed; axisymmetric paths (shellwave map --harmonics 12 checks them)";
 
 /// Draws `map_release`, `map_barrier` and `map_bistability` (PNG + SVG)
 /// into `out`; `note` (settings) is added to the titles. Returns the files.

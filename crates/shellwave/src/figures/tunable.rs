@@ -185,7 +185,8 @@ pub fn fig7(out: &Path, detail: Detail) -> Result<Made> {
          between caps (H {:.0}, T {:.0} mm, mu {:.0} kPa); cavities sealed with air at the flat \
          state, water injected into cavity 2 (on the side of the natural state). dV: the outer \
          cavity (under the lower cap), from the natural state; the inverted state is reached by \
-         deflation. {}.",
+         deflation. Axisymmetric only: the harmonic stability checks do not include the \
+         surface contacts yet. {}.",
         p0.double.shear_modulus * 1e-3,
         Detail::mesh_text(&fig7_params(detail, 0.0).double.mesh),
         p0.cap.height * 1e3,
