@@ -6,12 +6,18 @@
 //!   rtol 1e-9, atol 1e-12, with the quartic and with the same quartic
 //!   tabulated at 521 nodes over [-H/2, 5H/2] (cubic-spline interpolation).
 //!
+//! * `n500_table_path_mass`: `n500_table` with a mass column `M_kg` equal
+//!   to the constant 30 g, integrated with the path-consistent mass
+//!   (`MassModel::Path`): the same trajectory and steps, so the ratio to
+//!   `n500_table` is the cost of the position-dependent mass in the
+//!   right-hand side (issue 20: at most 1.3).
+//!
 //! The same problems are solved with scipy by
 //! `scripts/peer/compare_scipy.py`, which prints the side-by-side figures.
 //! Energy tracking is off here, as in the scipy peer.
 
 use chain::testing::{published, standin_quartic};
-use chain::{simulate, Direction, Scenario};
+use chain::{simulate, Direction, MassModel, Scenario};
 use criterion::{criterion_group, criterion_main, Criterion};
 use landscape::{Interpolation, Landscape};
 use std::hint::black_box;
@@ -22,6 +28,17 @@ fn table_landscape() -> Arc<Landscape> {
     let h = q.half_travel();
     let data = q.sample(-0.5 * h, 2.5 * h, 521);
     match Landscape::from_table(data, Interpolation::Spline, "quartic table (521 nodes)") {
+        Ok(l) => Arc::new(l),
+        Err(e) => panic!("table: {e}"),
+    }
+}
+
+fn table_with_constant_mass() -> Arc<Landscape> {
+    let q = standin_quartic();
+    let h = q.half_travel();
+    let mut data = q.sample(-0.5 * h, 2.5 * h, 521);
+    data.mass = Some(vec![0.03; data.u.len()]);
+    match Landscape::from_table(data, Interpolation::Spline, "quartic table, M = 30 g") {
         Ok(l) => Arc::new(l),
         Err(e) => panic!("table: {e}"),
     }
@@ -48,6 +65,11 @@ fn benches(c: &mut Criterion) {
     g.bench_function("n500_quartic", |b| b.iter(|| simulate(black_box(&q))));
     let t = n500(table_landscape());
     g.bench_function("n500_table", |b| b.iter(|| simulate(black_box(&t))));
+    let mut pm = n500(table_with_constant_mass());
+    pm.mass_model = MassModel::Path;
+    g.bench_function("n500_table_path_mass", |b| {
+        b.iter(|| simulate(black_box(&pm)))
+    });
     g.finish();
 }
 

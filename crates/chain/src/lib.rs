@@ -25,8 +25,8 @@ pub mod testing;
 
 pub use error::ChainError;
 pub use params::{
-    Coupling, Direction, Excitation, InitialState, Orientation, Outlet, Scenario, Shell, Solver,
-    Tubes, P_ATM,
+    Coupling, Direction, Excitation, InitialState, MassModel, Orientation, Outlet, Scenario, Shell,
+    Solver, Tubes, P_ATM,
 };
 pub use result::ChainResult;
 pub use simulate::{simulate, validate};

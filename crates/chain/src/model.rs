@@ -2,6 +2,9 @@
 //!
 //! For every integrated shell `s` (mass `m`, damping `beta`):
 //! `m u_s'' + beta u_s' + U_s'(u_s) = F_s`, `F_s = c_s (dp_s - dp_{s+1})`,
+//! or with the path-consistent mass `M(u)` of the table
+//! ([`MassModel::Path`]) `M u'' + M' u'^2 / 2 + beta u' + U' = F`, the
+//! Lagrangian equation of `T = M(u) u'^2 / 2` (kinetic energy `T` then),
 //! with `c_s = A` (paper coupling) or `c_s = dV_s'(u_s)` (work coupling),
 //! and tube pressures from [`crate::gas`]. The state is
 //! `y = [u of the free shells, v of the free shells, D, W, N]` where the
@@ -17,7 +20,7 @@
 
 use crate::gas;
 use crate::layout::{Layout, TubeKind};
-use crate::params::{Coupling, Direction, Excitation, Scenario};
+use crate::params::{Coupling, Direction, Excitation, MassModel, Scenario};
 use landscape::{ForceVolume, Landscape, Law};
 use std::sync::Arc;
 
@@ -58,6 +61,8 @@ pub struct Model {
     pub direction: Direction,
     /// drive
     pub excitation: Excitation,
+    /// constant or path-consistent mass
+    pub mass_model: MassModel,
 }
 
 /// Scratch buffers for one evaluation of the forces.
@@ -77,6 +82,10 @@ pub struct Scratch {
     pub dp: Vec<f64>,
     /// volume of tubes 0..=N (enclosed ones)
     pub volume: Vec<f64>,
+    /// M(u_s) (path mass; the constant mass otherwise)
+    pub mass: Vec<f64>,
+    /// M'(u_s) (path mass; 0 otherwise)
+    pub mass_slope: Vec<f64>,
 }
 
 impl Scratch {
@@ -90,6 +99,8 @@ impl Scratch {
             dv_slope: vec![0.0; n],
             dp: vec![0.0; n + 1],
             volume: vec![0.0; n + 1],
+            mass: vec![0.0; n],
+            mass_slope: vec![0.0; n],
         }
     }
 }
@@ -153,6 +164,7 @@ impl Model {
             coupling: sc.coupling,
             direction: sc.direction,
             excitation: sc.excitation,
+            mass_model: sc.mass_model,
         }
     }
 
@@ -190,6 +202,21 @@ impl Model {
     /// index of a collapsed tube, if any.
     #[inline]
     pub fn evaluate(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
+        if self.mass_model == MassModel::Path {
+            if let Some(Law::Table(tab)) = self.shared_law() {
+                // one table look-up for force, volume and mass
+                self.load_state(t, y, sc);
+                for s in 0..self.layout.n {
+                    let [f, v, v1, m, dm] = tab.force_volume_mass(sc.u[s]);
+                    sc.force[s] = f;
+                    sc.dv[s] = v - self.dv0[s];
+                    sc.dv_slope[s] = v1;
+                    sc.mass[s] = m;
+                    sc.mass_slope[s] = dm;
+                }
+                return self.tube_pressures(dp_in, sc);
+            }
+        }
         match self.shared_law() {
             Some(Law::Quartic(q)) => self.evaluate_with(t, y, dp_in, sc, |_, u| ForceVolume {
                 force: q.force(u),
@@ -226,6 +253,28 @@ impl Model {
         law: F,
     ) -> Option<usize> {
         let n = self.layout.n;
+        self.load_state(t, y, sc);
+        for s in 0..n {
+            let fv = law(s, sc.u[s]);
+            sc.force[s] = fv.force;
+            sc.dv[s] = fv.dv - self.dv0[s];
+            sc.dv_slope[s] = fv.dv_slope;
+        }
+        if self.mass_model == MassModel::Path {
+            for s in 0..n {
+                let (m, dm) = self.landscapes[s]
+                    .path_mass(sc.u[s])
+                    .unwrap_or((self.mass[s], 0.0));
+                sc.mass[s] = m;
+                sc.mass_slope[s] = dm;
+            }
+        }
+        self.tube_pressures(dp_in, sc)
+    }
+
+    /// The free shells' `u, v` from `y` and the prescribed shell's motion.
+    #[inline(always)]
+    fn load_state(&self, t: f64, y: &[f64], sc: &mut Scratch) {
         let nf = self.layout.n_free();
         let first = self.layout.first_free;
         sc.u[first..first + nf].copy_from_slice(&y[..nf]);
@@ -235,12 +284,14 @@ impl Model {
             sc.u[p] = u;
             sc.v[p] = v;
         }
-        for s in 0..n {
-            let fv = law(s, sc.u[s]);
-            sc.force[s] = fv.force;
-            sc.dv[s] = fv.dv - self.dv0[s];
-            sc.dv_slope[s] = fv.dv_slope;
-        }
+    }
+
+    /// Tube volumes and gauge pressures from the shells' swept volumes
+    /// (after the shells' part of [`Model::evaluate`]); the index of a
+    /// collapsed tube, if any.
+    #[inline(always)]
+    fn tube_pressures(&self, dp_in: f64, sc: &mut Scratch) -> Option<usize> {
+        let n = self.layout.n;
         let (p_atm, v0) = (self.p_atm, self.v0);
         let mut collapsed = None;
         // interior tubes are always enclosed
@@ -280,11 +331,22 @@ impl Model {
         }
     }
 
+    /// Kinetic energy of shell `s` (after [`Model::evaluate`]):
+    /// `m v^2 / 2`, or `M(u) v^2 / 2` with the path mass.
+    #[inline]
+    pub fn kinetic(&self, sc: &Scratch, s: usize) -> f64 {
+        let m = match self.mass_model {
+            MassModel::Constant => self.mass[s],
+            MassModel::Path => sc.mass[s],
+        };
+        0.5 * m * sc.v[s] * sc.v[s]
+    }
+
     /// Energy of the integrated system (after [`Model::evaluate`]).
     pub fn energy(&self, sc: &Scratch) -> EnergyParts {
         let mut e = EnergyParts::default();
         for &s in &self.layout.free {
-            e.kinetic += 0.5 * self.mass[s] * sc.v[s] * sc.v[s];
+            e.kinetic += self.kinetic(sc, s);
             e.shell += self.landscapes[s].energy(sc.u[s]) - self.energy0[s];
         }
         for (tube, kind) in self.layout.tubes.iter().enumerate() {
@@ -384,8 +446,8 @@ impl ode::OdeSystem for ChainSystem {
         let right = &sc.dp[first + 1..first + nf + 1];
         let damping = &m.damping[first..first + nf];
         let inv_mass = &m.inv_mass[first..first + nf];
-        match m.coupling {
-            Coupling::Paper => {
+        match (m.coupling, m.mass_model) {
+            (Coupling::Paper, MassModel::Constant) => {
                 let a = m.area;
                 for k in 0..nf {
                     let dpd = left[k] - right[k];
@@ -394,11 +456,37 @@ impl ode::OdeSystem for ChainSystem {
                     nc += v[k] * (a - slope[k]) * dpd;
                 }
             }
-            Coupling::Work => {
+            (Coupling::Work, MassModel::Constant) => {
                 for k in 0..nf {
                     let dpd = left[k] - right[k];
                     dv[k] = (slope[k] * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
                     diss += damping[k] * v[k] * v[k];
+                }
+            }
+            // M u'' = F - beta u' - U' - M' u'^2 / 2
+            (Coupling::Paper, MassModel::Path) => {
+                let a = m.area;
+                let mass = &sc.mass[first..first + nf];
+                let mass_slope = &sc.mass_slope[first..first + nf];
+                for k in 0..nf {
+                    let dpd = left[k] - right[k];
+                    let vk = v[k];
+                    dv[k] = (a * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
+                        / mass[k];
+                    diss += damping[k] * vk * vk;
+                    nc += vk * (a - slope[k]) * dpd;
+                }
+            }
+            (Coupling::Work, MassModel::Path) => {
+                let mass = &sc.mass[first..first + nf];
+                let mass_slope = &sc.mass_slope[first..first + nf];
+                for k in 0..nf {
+                    let dpd = left[k] - right[k];
+                    let vk = v[k];
+                    dv[k] =
+                        (slope[k] * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
+                            / mass[k];
+                    diss += damping[k] * vk * vk;
                 }
             }
         }

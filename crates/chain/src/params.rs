@@ -19,6 +19,28 @@ pub enum Coupling {
     Work,
 }
 
+/// The mass each shell carries (issue 20).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MassModel {
+    /// The constant `m` at the pole (the published model).
+    #[default]
+    Constant,
+    /// The path-consistent `M(u)` of the landscape table (`M_kg`):
+    /// `(M u')' - M' u'^2 / 2 + beta u' + U'(u) = F`.
+    Path,
+}
+
+impl MassModel {
+    /// Name in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Constant => "constant",
+            Self::Path => "path",
+        }
+    }
+}
+
 /// Far end of the array.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -168,6 +190,8 @@ pub struct Scenario {
     /// how a double shell's table is read by shells that start in its
     /// second stable state
     pub orientation: Orientation,
+    /// constant or path-consistent mass
+    pub mass_model: MassModel,
 }
 
 /// How a landscape whose two minima are equal but whose barrier is off

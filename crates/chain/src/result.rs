@@ -138,6 +138,8 @@ pub struct ChainResult {
     pub direction: Direction,
     /// coupling
     pub coupling: Coupling,
+    /// constant or path-consistent mass
+    pub mass_model: crate::params::MassModel,
     /// drive
     pub excitation: Excitation,
     /// landscapes used (labels)

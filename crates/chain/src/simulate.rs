@@ -48,6 +48,19 @@ pub fn validate(sc: &Scenario) -> Result<(), ChainError> {
             ));
         }
     }
+    if sc.mass_model == crate::params::MassModel::Path {
+        if let Some(i) = sc.shells.iter().position(|s| !s.landscape.has_path_mass()) {
+            return Err(invalid(
+                "mass_model",
+                "path",
+                &format!(
+                    "shell {}'s landscape '{}' has no M_kg column (the path-consistent mass)",
+                    i + 1,
+                    sc.shells[i].landscape.label
+                ),
+            ));
+        }
+    }
     check_positive("r", sc.tubes.radius)?;
     check_positive("lt", sc.tubes.length)?;
     check_positive("p_atm", sc.tubes.p_atm)?;
@@ -214,8 +227,7 @@ impl<'a> Recorder<'a> {
         let sc = &self.scratch;
         let mut shell_energy = vec![0.0; m.n()];
         for &s in &m.layout.free {
-            shell_energy[s] = 0.5 * m.mass[s] * sc.v[s] * sc.v[s] + m.landscapes[s].energy(sc.u[s])
-                - m.energy0[s];
+            shell_energy[s] = m.kinetic(sc, s) + m.landscapes[s].energy(sc.u[s]) - m.energy0[s];
         }
         let tube_interaction = m
             .layout
@@ -548,6 +560,7 @@ fn finish(
         n,
         direction: sc.direction,
         coupling: sc.coupling,
+        mass_model: sc.mass_model,
         excitation: sc.excitation,
         landscape_of_shell: model
             .landscapes

@@ -47,5 +47,6 @@ pub fn published(n: usize, landscape: Arc<Landscape>, direction: Direction) -> S
         },
         initial: None,
         orientation: Default::default(),
+        mass_model: Default::default(),
     }
 }

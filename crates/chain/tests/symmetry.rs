@@ -83,6 +83,7 @@ fn skewed_table() -> Arc<Landscape> {
         energy,
         dv,
         pressure: None,
+        mass: None,
         metadata: [("mass_kg".to_string(), "0.03".to_string())].into(),
     };
     Arc::new(Landscape::from_table(data, Interpolation::Spline, "skewed").unwrap())

@@ -248,6 +248,21 @@ impl Landscape {
         }
     }
 
+    /// `(M, M')`: the path-consistent mass of a table that carries one
+    /// (`M_kg`), else `None` (the shell's constant mass applies).
+    #[inline]
+    pub fn path_mass(&self, u: f64) -> Option<(f64, f64)> {
+        match &self.law {
+            Law::Table(t) => t.mass2(u),
+            _ => None,
+        }
+    }
+
+    /// Whether the landscape carries a path-consistent mass.
+    pub fn has_path_mass(&self) -> bool {
+        matches!(&self.law, Law::Table(t) if t.has_mass())
+    }
+
     /// Sample the landscape into a table (for export or plotting).
     pub fn sample(&self, u_lo: f64, u_hi: f64, n: usize) -> TableData {
         let n = n.max(2);
@@ -263,6 +278,14 @@ impl Landscape {
             energy: u.iter().map(|&u| self.energy(u)).collect(),
             dv: u.iter().map(|&u| self.swept_volume(u)).collect(),
             pressure: None,
+            mass: match &self.law {
+                Law::Table(t) if t.has_mass() => Some(
+                    u.iter()
+                        .map(|&u| t.mass2(u).map_or(f64::NAN, |m| m.0))
+                        .collect(),
+                ),
+                _ => None,
+            },
             metadata,
             u,
         }
@@ -417,6 +440,7 @@ impl Landscape {
                         .pressure
                         .as_ref()
                         .map(|p| p.iter().rev().map(|x| -x).collect()),
+                    mass: d.mass.as_ref().map(|m| m.iter().rev().copied().collect()),
                     metadata,
                 };
                 Law::Table(Box::new(Table::new(data, t.interpolation(), &self.label)?))
@@ -498,6 +522,7 @@ mod tests {
             dv: u.iter().map(|&x| 1.1e-3 * x).collect(),
             u,
             pressure: None,
+            mass: None,
             metadata: Default::default(),
         };
         let l = Landscape::from_table(data, Interpolation::Spline, "biased table").unwrap();

@@ -9,6 +9,7 @@
 //! | `U_J`      | J    | elastic (strain) energy                            |
 //! | `dV_m3`    | m^3  | volume swept by the shell (positive toward +x)     |
 //! | `p_Pa`     | Pa   | optional: cavity pressure along the FE path        |
+//! | `M_kg`     | kg   | optional: path-consistent mass `M(u)`, positive    |
 //!
 //! Extra columns are ignored. Lines starting with `#` are comments; a
 //! comment of the form `# key: value` is kept as metadata (e.g.
@@ -25,6 +26,10 @@
 //!   The force is only C0: adaptive integrators take many more steps.
 //!
 //! # Outside the table
+//! The mass `M(u)` (when given) is a not-a-knot cubic spline too, checked
+//! positive between the nodes; beyond the ends it keeps its end value
+//! (`M' = 0`).
+//!
 //! Below `u_0` (distance `d = u_0 - u`) the energy continues as
 //! `U = U_0 - U'_0 d + U''_0 d^2/2 + kappa d^3/3`, i.e. the force keeps its
 //! value and slope at the end and stiffens quadratically; likewise above the
@@ -66,6 +71,8 @@ pub struct TableData {
     pub dv: Vec<f64>,
     /// cavity pressure, Pa (if given)
     pub pressure: Option<Vec<f64>>,
+    /// path-consistent mass, kg (if given)
+    pub mass: Option<Vec<f64>>,
     /// `# key: value` comments
     pub metadata: BTreeMap<String, String>,
 }
@@ -134,7 +141,7 @@ impl TableData {
             err(
                 header_line,
                 format!(
-                    "missing column '{name}' (header has: {}; schema: u_pole_m, U_J, dV_m3, optional p_Pa)",
+                    "missing column '{name}' (header has: {}; schema: u_pole_m, U_J, dV_m3, optional p_Pa, M_kg)",
                     headers.iter().collect::<Vec<_>>().join(", ")
                 ),
             )
@@ -143,8 +150,10 @@ impl TableData {
         let ce = col("U_J").ok_or_else(|| missing("U_J"))?;
         let cv = col("dV_m3").ok_or_else(|| missing("dV_m3"))?;
         let cp = col("p_Pa");
+        let cm = col("M_kg");
         let mut data = TableData {
             pressure: cp.map(|_| Vec::new()),
+            mass: cm.map(|_| Vec::new()),
             metadata,
             ..Default::default()
         };
@@ -178,6 +187,13 @@ impl TableData {
             if let (Some(c), Some(p)) = (cp, data.pressure.as_mut()) {
                 p.push(field(c, "p_Pa")?);
             }
+            if let (Some(c), Some(m)) = (cm, data.mass.as_mut()) {
+                let v = field(c, "M_kg")?;
+                if v <= 0.0 {
+                    return Err(err(line, format!("M_kg must be positive ({v})")));
+                }
+                m.push(v);
+            }
         }
         if data.u.len() < MIN_POINTS {
             return Err(err(
@@ -197,25 +213,26 @@ impl TableData {
         for (k, v) in &self.metadata {
             s.push_str(&format!("# {k}: {v}\n"));
         }
-        match &self.pressure {
-            Some(p) => {
-                s.push_str("u_pole_m,U_J,dV_m3,p_Pa\n");
-                for (i, p) in p.iter().enumerate() {
-                    s.push_str(&format!(
-                        "{:e},{:e},{:e},{:e}\n",
-                        self.u[i], self.energy[i], self.dv[i], p
-                    ));
-                }
+        s.push_str("u_pole_m,U_J,dV_m3");
+        if self.pressure.is_some() {
+            s.push_str(",p_Pa");
+        }
+        if self.mass.is_some() {
+            s.push_str(",M_kg");
+        }
+        s.push('\n');
+        for i in 0..self.u.len() {
+            s.push_str(&format!(
+                "{:e},{:e},{:e}",
+                self.u[i], self.energy[i], self.dv[i]
+            ));
+            if let Some(p) = &self.pressure {
+                s.push_str(&format!(",{:e}", p[i]));
             }
-            None => {
-                s.push_str("u_pole_m,U_J,dV_m3\n");
-                for i in 0..self.u.len() {
-                    s.push_str(&format!(
-                        "{:e},{:e},{:e}\n",
-                        self.u[i], self.energy[i], self.dv[i]
-                    ));
-                }
+            if let Some(m) = &self.mass {
+                s.push_str(&format!(",{:e}", m[i]));
             }
+            s.push('\n');
         }
         s
     }
@@ -243,6 +260,9 @@ pub struct Table {
     inv_dx: Option<f64>,
     energy: PiecewiseCubic,
     dv: PiecewiseCubic,
+    /// per interval the mass cubic `[M_0, M_1, M_2, M_3]` in `u - x_i`,
+    /// and its end values, when the table has a mass
+    mass: Option<(Vec<[f64; 4]>, f64, f64)>,
     lo: End,
     hi: End,
     kappa: f64,
@@ -306,6 +326,34 @@ impl Table {
                 [data.u[i], c1, 2.0 * c2, 3.0 * c3, d0, d1, d2, d3]
             })
             .collect();
+        let mass = match &data.mass {
+            None => None,
+            Some(m) => {
+                let spline = PiecewiseCubic::not_a_knot(&data.u, m).ok_or_else(singular)?;
+                let coeffs: Vec<[f64; 4]> = (0..n - 1).map(|i| spline.coefficients(i)).collect();
+                // positive between the nodes too (a spline can overshoot)
+                for (i, c) in coeffs.iter().enumerate() {
+                    let h = data.u[i + 1] - data.u[i];
+                    for k in 0..=16 {
+                        let t = h * k as f64 / 16.0;
+                        let v = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+                        if !(v > 0.0) {
+                            return Err(LandscapeError::Table {
+                                origin: origin.to_string(),
+                                line: 0,
+                                why: format!(
+                                    "the spline of M_kg is not positive between u = {:e} and \
+                                     {:e} m: add rows where the mass varies fast",
+                                    data.u[i],
+                                    data.u[i + 1]
+                                ),
+                            });
+                        }
+                    }
+                }
+                Some((coeffs, m[0], m[n - 1]))
+            }
+        };
         let dx0 = span / (n - 1) as f64;
         let uniform = data
             .u
@@ -317,6 +365,7 @@ impl Table {
             inv_dx: uniform.then(|| 1.0 / dx0),
             energy,
             dv,
+            mass,
             lo,
             hi,
             kappa,
@@ -383,6 +432,65 @@ impl Table {
         } else {
             self.dv.eval2(u)
         }
+    }
+
+    /// Whether the table carries a path-consistent mass.
+    pub fn has_mass(&self) -> bool {
+        self.mass.is_some()
+    }
+
+    /// `(M, M')` of the path-consistent mass (end values beyond the
+    /// range), if the table has one.
+    #[inline]
+    pub fn mass2(&self, u: f64) -> Option<(f64, f64)> {
+        let (coeffs, m_lo, m_hi) = self.mass.as_ref()?;
+        if u < self.lo.u {
+            return Some((*m_lo, 0.0));
+        }
+        if u > self.hi.u {
+            return Some((*m_hi, 0.0));
+        }
+        let last = coeffs.len() - 1;
+        let i = match self.inv_dx {
+            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
+            None => self.energy.interval(u),
+        };
+        let [c0, c1, c2, c3] = coeffs[i];
+        let t = u - self.packed[i][0];
+        Some((
+            c0 + t * (c1 + t * (c2 + t * c3)),
+            c1 + t * (2.0 * c2 + t * 3.0 * c3),
+        ))
+    }
+
+    /// `[U', dV, dV', M, M']` with one interval look-up (the array's hot
+    /// path with the path mass); `M = NaN` without a mass column.
+    #[inline]
+    pub fn force_volume_mass(&self, u: f64) -> [f64; 5] {
+        let Some((coeffs, m_lo, m_hi)) = self.mass.as_ref() else {
+            let (f, v, v1) = self.force_and_volume(u);
+            return [f, v, v1, f64::NAN, 0.0];
+        };
+        if u < self.lo.u || u > self.hi.u {
+            let (f, v, v1) = self.force_and_volume(u);
+            let m = if u < self.lo.u { *m_lo } else { *m_hi };
+            return [f, v, v1, m, 0.0];
+        }
+        let last = self.packed.len() - 1;
+        let i = match self.inv_dx {
+            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
+            None => self.energy.interval(u),
+        };
+        let [x, f1, f2, f3, d0, d1, d2, d3] = self.packed[i];
+        let [c0, c1, c2, c3] = coeffs[i];
+        let t = u - x;
+        [
+            f1 + t * (f2 + t * f3),
+            d0 + t * (d1 + t * (d2 + t * d3)),
+            d1 + t * (2.0 * d2 + t * 3.0 * d3),
+            c0 + t * (c1 + t * (c2 + t * c3)),
+            c1 + t * (2.0 * c2 + t * 3.0 * c3),
+        ]
     }
 
     /// `(U', dV, dV')` — the hot path of the array right-hand side.

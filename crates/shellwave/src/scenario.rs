@@ -7,7 +7,7 @@
 //! ```toml
 //! description = "..."
 //! [array]   # n, mass, beta, lt, r, pitch, p_atm, landscape, interp, coupling, outlet,
-//!           # orientation = "initial-state"|"as-tabulated"
+//!           # orientation = "initial-state"|"as-tabulated", mass_model = "constant"|"path"
 //! [drive]   # excite = "tanh"|"pressure"|"none", f, t0, dp, pulse_start, pulse, from
 //! [solver]  # t_end, rtol, atol, dt_out, max_steps
 //! [[shell]] # position (1-based), landscape, mass, beta, polarity = "face"|"forward"|"backward"
@@ -127,6 +127,7 @@ pub struct ArraySection {
     pub coupling: Option<String>,
     pub outlet: Option<String>,
     pub orientation: Option<String>,
+    pub mass_model: Option<String>,
 }
 
 /// `[drive]`
@@ -269,6 +270,10 @@ pub struct Overrides {
     /// coupling: paper | work
     #[arg(long)]
     pub coupling: Option<String>,
+    /// mass of each shell: constant (m at the pole, the published model) |
+    /// path (the landscape table's path-consistent M(u), column M_kg)
+    #[arg(long)]
+    pub mass_model: Option<String>,
     /// far end: vented | sealed
     #[arg(long)]
     pub outlet: Option<String>,
@@ -328,6 +333,9 @@ impl ScenarioFile {
         }
         if o.coupling.is_some() {
             a.coupling = o.coupling.clone();
+        }
+        if o.mass_model.is_some() {
+            a.mass_model = o.mass_model.clone();
         }
         if o.outlet.is_some() {
             a.outlet = o.outlet.clone();
@@ -415,6 +423,11 @@ impl ScenarioFile {
             None | Some("paper") => Coupling::Paper,
             Some("work") => Coupling::Work,
             Some(o) => bail!("{}: '{o}' is not paper | work", at("coupling")),
+        };
+        let mass_model = match a.mass_model.as_deref() {
+            None | Some("constant") => chain::MassModel::Constant,
+            Some("path") => chain::MassModel::Path,
+            Some(o) => bail!("{}: '{o}' is not constant | path", at("mass_model")),
         };
         let outlet = match a.outlet.as_deref() {
             None | Some("vented") => Outlet::Vented,
@@ -534,6 +547,7 @@ impl ScenarioFile {
             solver,
             initial: None,
             orientation,
+            mass_model,
         };
         chain::validate(&sc).with_context(|| format!("scenario {}", self.origin))?;
         Ok(sc)

@@ -52,6 +52,7 @@ struct JsonOut<'a> {
     stand_in: bool,
     direction: Direction,
     coupling: chain::Coupling,
+    mass_model: chain::MassModel,
     excitation: Excitation,
     max_outside_table_m: f64,
     warnings: &'a [String],
@@ -116,6 +117,7 @@ pub fn run(args: ChainArgs) -> Result<()> {
             stand_in: r.stand_in,
             direction: r.direction,
             coupling: r.coupling,
+            mass_model: r.mass_model,
             excitation: r.excitation,
             max_outside_table_m: r.max_outside_table_m,
             warnings: &r.warnings,
@@ -176,10 +178,11 @@ fn print_summary(file: &ScenarioFile, r: &ChainResult, modified: bool) {
         }
     );
     println!(
-        "  {} shells, {:?} wave, {:?} coupling, landscape {}",
+        "  {} shells, {:?} wave, {:?} coupling, {} mass, landscape {}",
         r.n,
         r.direction,
         r.coupling,
+        r.mass_model.name(),
         r.landscapes.join(", ")
     );
     for w in &r.warnings {
