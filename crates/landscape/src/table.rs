@@ -337,7 +337,7 @@ impl Table {
                     for k in 0..=16 {
                         let t = h * k as f64 / 16.0;
                         let v = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-                        if !(v > 0.0) {
+                        if v.is_nan() || v <= 0.0 {
                             return Err(LandscapeError::Table {
                                 origin: origin.to_string(),
                                 line: 0,
