@@ -26,9 +26,11 @@
 //!   The force is only C0: adaptive integrators take many more steps.
 //!
 //! # Outside the table
-//! The mass `M(u)` (when given) is a not-a-knot cubic spline too, checked
-//! positive between the nodes; beyond the ends it keeps its end value
-//! (`M' = 0`).
+//! The mass `M(u)` (when given) is a monotone piecewise cubic (PCHIP,
+//! Fritsch and Carlson 1980: C1, and between two nodes it stays between
+//! their values, so it stays positive where the mass jumps, as it does
+//! where the minimum energy path meets the volume-controlled branches);
+//! beyond the ends it keeps its end value (`M' = 0`).
 //!
 //! Below `u_0` (distance `d = u_0 - u`) the energy continues as
 //! `U = U_0 - U'_0 d + U''_0 d^2/2 + kappa d^3/3`, i.e. the force keeps its
@@ -238,6 +240,47 @@ impl TableData {
     }
 }
 
+/// Monotone piecewise cubic Hermite coefficients `[c0, c1, c2, c3]` in
+/// `u - x_i` per interval (Fritsch and Carlson 1980; the three-point end
+/// slopes of Moler's `pchip`).
+fn pchip(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
+    let n = x.len();
+    let h: Vec<f64> = (0..n - 1).map(|i| x[i + 1] - x[i]).collect();
+    let delta: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / h[i]).collect();
+    let mut d = vec![0.0; n];
+    for i in 1..n - 1 {
+        if delta[i - 1] * delta[i] > 0.0 {
+            // weighted harmonic mean
+            let (w1, w2) = (2.0 * h[i] + h[i - 1], h[i] + 2.0 * h[i - 1]);
+            d[i] = (w1 + w2) / (w1 / delta[i - 1] + w2 / delta[i]);
+        }
+    }
+    let end = |h0: f64, h1: f64, d0: f64, d1: f64| {
+        let s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+        if s * d0 <= 0.0 {
+            0.0
+        } else if d0 * d1 <= 0.0 && s.abs() > 3.0 * d0.abs() {
+            3.0 * d0
+        } else {
+            s
+        }
+    };
+    if n == 2 {
+        d[0] = delta[0];
+        d[1] = delta[0];
+    } else {
+        d[0] = end(h[0], h[1], delta[0], delta[1]);
+        d[n - 1] = end(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+    }
+    (0..n - 1)
+        .map(|i| {
+            let c2 = (3.0 * delta[i] - 2.0 * d[i] - d[i + 1]) / h[i];
+            let c3 = (d[i] + d[i + 1] - 2.0 * delta[i]) / (h[i] * h[i]);
+            [y[i], d[i], c2, c3]
+        })
+        .collect()
+}
+
 /// One end of the table and its continuation.
 #[derive(Debug, Clone, Copy)]
 struct End {
@@ -329,8 +372,7 @@ impl Table {
         let mass = match &data.mass {
             None => None,
             Some(m) => {
-                let spline = PiecewiseCubic::not_a_knot(&data.u, m).ok_or_else(singular)?;
-                let coeffs: Vec<[f64; 4]> = (0..n - 1).map(|i| spline.coefficients(i)).collect();
+                let coeffs = pchip(&data.u, m);
                 // positive between the nodes too (a spline can overshoot)
                 for (i, c) in coeffs.iter().enumerate() {
                     let h = data.u[i + 1] - data.u[i];
@@ -532,6 +574,54 @@ mod tests {
             s.push_str(&format!("{u},{e},{}\n", a * u));
         }
         s
+    }
+
+    #[test]
+    fn the_mass_column_interpolates_monotonely_and_stays_positive() {
+        // a mass that jumps by a factor of 40 between two rows (where a
+        // minimum energy path meets a volume-controlled branch)
+        let n = 41;
+        let mut s = String::from("u_pole_m,U_J,dV_m3,M_kg\n");
+        let mass = |i: usize| if i < 30 { 5e-4 } else { 2e-2 };
+        for i in 0..n {
+            let u = -0.01 + 0.04 * i as f64 / (n - 1) as f64;
+            let e = 250.0 / 4.0 * u * u * (u - 0.03) * (u - 0.03) / (0.015 * 0.015);
+            s.push_str(&format!("{u},{e},{},{}\n", 1.1e-3 * u, mass(i)));
+        }
+        let d = TableData::from_csv_str(&s, "test").unwrap();
+        let t = Table::new(d.clone(), Interpolation::Spline, "test").unwrap();
+        assert!(t.has_mass());
+        // the nodes are reproduced, and between them the mass stays within
+        // the neighbouring values
+        for i in 0..n {
+            let (m, _) = t.mass2(d.u[i]).unwrap();
+            assert_relative_eq!(m, mass(i), max_relative = 1e-12);
+        }
+        for k in 0..4000 {
+            let u = -0.01 + 0.04 * k as f64 / 3999.0;
+            let (m, dm) = t.mass2(u).unwrap();
+            assert!((5e-4..=2e-2).contains(&m), "M({u}) = {m}");
+            // M' matches a difference of M
+            let h = 1e-9;
+            let (mp, _) = t.mass2(u + h).unwrap();
+            let (mm, _) = t.mass2(u - h).unwrap();
+            if u - h > -0.01 && u + h < 0.03 {
+                assert!((dm - (mp - mm) / (2.0 * h)).abs() < 1e-3 * (dm.abs() + 1e-3));
+            }
+            // one look-up: the same values as the separate calls
+            let [f, v, v1, m5, dm5] = t.force_volume_mass(u);
+            let (f2, v2, v12) = t.force_and_volume(u);
+            assert_eq!((f, v, v1, m5, dm5), (f2, v2, v12, m, dm));
+        }
+        // constant beyond the ends
+        assert_eq!(t.mass2(-0.5).unwrap(), (5e-4, 0.0));
+        assert_eq!(t.mass2(0.5).unwrap(), (2e-2, 0.0));
+        // a non-positive mass is refused by row
+        let bad = s.replacen(&format!(",{}\n", 5e-4), ",-1\n", 1);
+        let e = TableData::from_csv_str(&bad, "test")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("M_kg must be positive"), "{e}");
     }
 
     #[test]

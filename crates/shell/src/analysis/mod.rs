@@ -164,6 +164,10 @@ pub struct LandscapePoint {
     pub dv_m3: f64,
     /// Cavity pressure (Pa; zero on the pole-controlled part).
     pub p_pa: f64,
+    /// Path-consistent mass `M_u = dx^T M dx / du_pole^2` here (kg), when
+    /// computed ([`AnalysisParams::shell_mass_kg`]).
+    #[serde(default)]
+    pub mass_kg: Option<f64>,
 }
 
 /// Settings of [`analyse_single`].
@@ -192,6 +196,11 @@ pub struct AnalysisParams {
     /// true); `false`: the stationary states only (a few seconds).
     #[serde(default = "default_true")]
     pub harmonics_along_path: bool,
+    /// The whole shell's mass (kg): when given, the minimum energy path
+    /// carries its path-consistent mass `M_u` ([`LandscapePoint::mass_kg`]),
+    /// the density making the whole mesh weigh this.
+    #[serde(default)]
+    pub shell_mass_kg: Option<f64>,
     /// Newton settings.
     pub newton: NewtonParams,
 }
@@ -214,6 +223,7 @@ impl Default for AnalysisParams {
             modes: true,
             harmonics: default_harmonics(),
             harmonics_along_path: true,
+            shell_mass_kg: None,
             newton: NewtonParams::default(),
         }
     }
@@ -306,12 +316,23 @@ impl ShellAnalysis {
         for (k, v) in meta {
             s.push_str(&format!("# {k}: {v}\n"));
         }
-        s.push_str("u_pole_m,U_J,dV_m3,p_Pa\n");
+        // the path mass only where every point has one
+        let with_mass =
+            !self.landscape.is_empty() && self.landscape.iter().all(|p| p.mass_kg.is_some());
+        s.push_str(if with_mass {
+            "u_pole_m,U_J,dV_m3,p_Pa,M_kg\n"
+        } else {
+            "u_pole_m,U_J,dV_m3,p_Pa\n"
+        });
         for p in &self.landscape {
             s.push_str(&format!(
-                "{:.12e},{:.12e},{:.12e},{:.6e}\n",
+                "{:.12e},{:.12e},{:.12e},{:.6e}",
                 -p.u_pole_m, p.energy_j, -p.dv_m3, p.p_pa
             ));
+            if let (true, Some(m)) = (with_mass, p.mass_kg) {
+                s.push_str(&format!(",{m:.6e}"));
+            }
+            s.push('\n');
         }
         s
     }
@@ -1684,6 +1705,7 @@ pub(crate) fn analyse_case(
                 energy_j: r.energy_j,
                 dv_m3: r.dv_m3,
                 p_pa: r.p_pa,
+                mass_kg: None,
             });
         }
         if landscape
@@ -1695,6 +1717,7 @@ pub(crate) fn analyse_case(
                 energy_j: inv.energy_j,
                 dv_m3: inv.dv_m3,
                 p_pa: 0.0,
+                mass_kg: None,
             });
         }
     }
@@ -1706,6 +1729,9 @@ pub(crate) fn analyse_case(
     // the states the two halves of the minimum energy path end at
     // (natural side, inverted side)
     let mut mep_ends: (Option<State>, Option<State>) = (None, None);
+    // the states of the minimum energy path's points, for its path mass
+    let want_mass = params.mep && params.shell_mass_kg.is_some();
+    let mut mep_pool: Vec<(f64, State)> = Vec::new();
     if params.mep {
         if let Some((si, _)) = &saddle {
             if let Some((ss, _, a, b)) = saddle_states.iter().find(|(_, k, _, _)| k == si) {
@@ -1751,7 +1777,7 @@ pub(crate) fn analyse_case(
                         let mut rpt = rp;
                         rpt.initial_dt *= dt;
                         rpt.max_monitor_step = rp.max_monitor_step.map(|m| m * dt.max(0.3));
-                        outcome = relax(&pressure_problem, &start, 0.0, &rpt, monitor, false);
+                        outcome = relax(&pressure_problem, &start, 0.0, &rpt, monitor, want_mass);
                         match &outcome {
                             Ok(_) => break,
                             Err(e) => notes.push(format!(
@@ -1769,19 +1795,23 @@ pub(crate) fn analyse_case(
                                 r.rejections,
                                 monitor(&r.state) * 1e3
                             ));
-                            halves.push((r.points, r.state));
+                            halves.push((r.points, r.state, r.states));
                         }
                         Err(e) => notes.push(format!("MEP descent failed: {e}")),
                     }
                 }
                 if let Some((_, sst)) = &saddle {
+                    if want_mass {
+                        mep_pool.push((sst.u_pole_m, ss.clone()));
+                    }
                     mep.push(LandscapePoint {
                         u_pole_m: sst.u_pole_m,
                         energy_j: sst.energy_j,
                         dv_m3: sst.dv_m3,
                         p_pa: 0.0,
+                        mass_kg: None,
                     });
-                    for (half, end) in halves {
+                    for (half, end, states) in halves {
                         // keep the points that move the pole monotonically
                         // away from the saddle (the descent may wander back
                         // and forth along soft modes near the minimum), up
@@ -1798,16 +1828,23 @@ pub(crate) fn analyse_case(
                             energy_j: p.energy,
                             dv_m3: p.volume - v_ref,
                             p_pa: 0.0,
+                            mass_kg: None,
                         };
-                        for p in &half {
+                        for (k, p) in half.iter().enumerate() {
                             let ahead = (p.monitor - reached) * dir > 1e-9 * h;
                             let before_end = (last.monitor - p.monitor) * dir > 1e-9 * h;
                             if ahead && before_end {
                                 reached = p.monitor;
                                 mep.push(point(p));
+                                if let Some(st) = states.get(k) {
+                                    mep_pool.push((p.monitor, st.clone()));
+                                }
                             }
                         }
                         mep.push(point(&last));
+                        if let Some(st) = states.last() {
+                            mep_pool.push((last.monitor, st.clone()));
+                        }
                         if dir > 0.0 {
                             mep_ends.0 = Some(end);
                         } else {
@@ -1834,6 +1871,7 @@ pub(crate) fn analyse_case(
                 energy_j: p.energy,
                 dv_m3: n_plus.dv(i),
                 p_pa: p.pressure,
+                mass_kg: None,
             }
         })
         .collect();
@@ -1848,6 +1886,7 @@ pub(crate) fn analyse_case(
                         energy_j: p.energy,
                         dv_m3: im.dv(i),
                         p_pa: p.pressure,
+                        mass_kg: None,
                     }
                 })
                 .collect()
@@ -1871,40 +1910,71 @@ pub(crate) fn analyse_case(
         // states without leaving the table: up to half the cavity volume,
         // kept up to a pole travel of H/4 beyond the end state
         let reach = 0.5 * v_scale.abs();
-        let beyond = |end: &Option<State>, dir: f64| -> Vec<LandscapePoint> {
-            let Some(end) = end else { return Vec::new() };
+        let beyond = |end: &Option<State>, dir: f64| -> (Vec<LandscapePoint>, Vec<(f64, State)>) {
+            let Some(end) = end else {
+                return (Vec::new(), Vec::new());
+            };
             let offset = problem.cavity_volume(end) - v_ref;
             match trace_volume_legs(problem, end, &[dir * reach], &sp, monitor) {
                 Ok(path) => {
                     let n = path.limit_point.map_or(path.points.len(), |i| i + 1);
                     let start = path.points.first().map_or(0.0, |p| p.monitor);
-                    (1..n)
+                    let kept: Vec<usize> = (1..n)
                         .take_while(|&i| (path.points[i - 1].monitor - start).abs() < 0.25 * h)
-                        .map(|i| {
+                        .collect();
+                    let points = kept
+                        .iter()
+                        .map(|&i| {
                             let p = path.points[i];
                             LandscapePoint {
                                 u_pole_m: p.monitor,
                                 energy_j: p.energy,
                                 dv_m3: offset + p.volume_change,
                                 p_pa: p.pressure,
+                                mass_kg: None,
                             }
                         })
-                        .collect()
+                        .collect();
+                    let states = if want_mass {
+                        kept.iter()
+                            .filter_map(|&i| {
+                                path.states
+                                    .get(i)
+                                    .map(|st| (path.points[i].monitor, st.clone()))
+                            })
+                            .collect()
+                    } else {
+                        Vec::new()
+                    };
+                    (points, states)
                 }
-                Err(_) => Vec::new(),
+                Err(_) => (Vec::new(), Vec::new()),
             }
         };
-        let mut ext: Vec<LandscapePoint> = beyond(&mep_ends.0, 1.0);
+        let (mut ext, pool_above) = beyond(&mep_ends.0, 1.0);
+        mep_pool.extend(pool_above);
         if ext.is_empty() {
             ext = beyond_natural.clone();
+            if want_mass {
+                mep_pool.extend(
+                    (1..n_plus.len())
+                        .map(|i| (n_plus.path.points[i].monitor, n_plus.path.states[i].clone())),
+                );
+            }
         }
         ext.reverse();
         ext.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
         let top = mep.first().map_or(f64::INFINITY, |p| p.u_pole_m);
         ext.retain(|p| p.u_pole_m > top);
-        let mut below = beyond(&mep_ends.1, -1.0);
+        let (mut below, pool_below) = beyond(&mep_ends.1, -1.0);
+        mep_pool.extend(pool_below);
         if below.is_empty() {
             below = beyond_inverted.clone();
+            if let (true, Some(im)) = (want_mass, i_minus.as_ref()) {
+                mep_pool.extend(
+                    (1..im.len()).map(|i| (im.path.points[i].monitor, im.path.states[i].clone())),
+                );
+            }
         }
         let bottom = mep.last().map_or(f64::NEG_INFINITY, |p| p.u_pole_m);
         below.retain(|p| p.u_pole_m < bottom);
@@ -1914,6 +1984,17 @@ pub(crate) fn analyse_case(
         mep = ext;
     }
 
+    if want_mass {
+        if let Some(m) = params.shell_mass_kg {
+            match path_mass(problem, &mut mep, &mep_pool, m, h) {
+                Ok(found) => notes.push(format!(
+                    "path mass of the minimum energy path at {found} of {} points",
+                    mep.len()
+                )),
+                Err(e) => notes.push(format!("path mass not computed: {e}")),
+            }
+        }
+    }
     lap("extension", &mut timings);
     // stability of the path points under volume control
     let mut pressure_stable: Vec<Option<bool>> = Vec::new();
@@ -2011,6 +2092,68 @@ pub(crate) fn analyse_case(
         barrier_saddle_3d,
         first_instability_mode,
     })
+}
+
+/// Sets `mass_kg` of the `points` (sorted along the pole) whose state is in
+/// `pool` (by exact pole value): `M_u = dx^T M dx / du^2` by the difference
+/// between the nearest pooled neighbours at least `h/200` apart, `M` the
+/// consistent mass at the density that makes the mesh weigh `shell_mass`.
+/// Returns how many points got a mass.
+fn path_mass(
+    problem: &Problem<NeoHookean>,
+    points: &mut [LandscapePoint],
+    pool: &[(f64, State)],
+    shell_mass: f64,
+    h: f64,
+) -> Result<usize, ShellError> {
+    use crate::dynamics::mass::{reference_volume, MassMatrix};
+    let density = shell_mass / reference_volume(&problem.mesh)?;
+    let m = MassMatrix::consistent(problem, density)?;
+    let state_of = |u: f64| pool.iter().find(|(w, _)| w.to_bits() == u.to_bits());
+    let with_state: Vec<usize> = (0..points.len())
+        .filter(|&k| state_of(points[k].u_pole_m).is_some())
+        .collect();
+    let dofs = |s: &State| -> Vec<f64> {
+        let mut x = vec![0.0; m.size()];
+        for node in 0..problem.mesh.nodes.len() {
+            for c in 0..2 {
+                if let Some(i) = problem.equation(node, c) {
+                    x[i] = s.displacement[node][c];
+                }
+            }
+        }
+        x
+    };
+    let gap = h / 200.0;
+    let mut found = 0;
+    for (j, &k) in with_state.iter().enumerate() {
+        let u = points[k].u_pole_m;
+        // neighbours among the pooled points, far enough apart
+        let before = with_state[..j]
+            .iter()
+            .rev()
+            .find(|&&i| (points[i].u_pole_m - u).abs() >= gap);
+        let after = with_state[j + 1..]
+            .iter()
+            .find(|&&i| (points[i].u_pole_m - u).abs() >= gap);
+        let (a, b) = match (before, after) {
+            (Some(&a), Some(&b)) => (a, b),
+            (Some(&a), None) => (a, k),
+            (None, Some(&b)) => (k, b),
+            (None, None) => continue,
+        };
+        let (Some((ua, sa)), Some((ub, sb))) =
+            (state_of(points[a].u_pole_m), state_of(points[b].u_pole_m))
+        else {
+            continue;
+        };
+        let (xa, xb) = (dofs(sa), dofs(sb));
+        let dx: Vec<f64> = xb.iter().zip(&xa).map(|(p, q)| p - q).collect();
+        let du = ub - ua;
+        points[k].mass_kg = Some(m.inner(&dx, &dx) / (du * du));
+        found += 1;
+    }
+    Ok(found)
 }
 
 /// Everything [`analyse_double`] finds: the path analysis of

@@ -855,6 +855,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
             harmonics: args.harmonics,
+            shell_mass_kg: mass(args)?,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -1278,6 +1279,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
             harmonics: args.harmonics,
+            shell_mass_kg: mass(args)?,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -1378,6 +1380,7 @@ fn run_tunable(args: &ShellArgs) -> Result<()> {
             mep: !args.no_mep,
             classify_path: !args.no_classify,
             harmonics: args.harmonics,
+            shell_mass_kg: mass(args)?,
             ..AnalysisParams::default()
         },
         &streamer,
