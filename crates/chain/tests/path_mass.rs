@@ -107,7 +107,11 @@ fn the_path_mass_is_a_change_of_coordinates() {
 }
 
 /// Coupled shells with the path mass, work coupling, no damping, no drive:
-/// `E = sum M(u) v^2 / 2 + U + gas` is conserved.
+/// `E = sum M(u) v^2 / 2 + U + gas` is conserved. The mass is a monotone
+/// cubic, whose `M'` is only continuous: the right-hand side's derivative
+/// jumps at the nodes and DOP853's error there is larger than on smooth
+/// problems (drift 7e-8 at rtol 1e-10, 1.5e-8 at 1e-12): the drift is
+/// the integrator's, falling with its tolerance.
 #[test]
 fn the_path_mass_conserves_energy_in_the_array() {
     let n = 8;
@@ -126,8 +130,8 @@ fn the_path_mass_conserves_energy_in_the_array() {
     v[6] = -0.7;
     sc.initial = Some(InitialState { u: vec![u0; n], v });
     sc.solver.t_end = 2.0;
-    sc.solver.rtol = 1e-10;
-    sc.solver.atol = 1e-13;
+    sc.solver.rtol = 1e-12;
+    sc.solver.atol = 1e-15;
     let r = simulate(&sc).unwrap();
     let e = r.energy;
     let e0 = r.energy_history[0].total_j;

@@ -61,6 +61,13 @@ fn regenerate_builtin(name: &str, stored: &str) -> Result<(f64, f64, String)> {
             words.push(scratch.display().to_string());
         }
     }
+    // the table does not depend on the harmonic checks: skip them
+    if words.first().map(String::as_str) == Some("shell")
+        && !words.iter().any(|w| w == "--harmonics")
+    {
+        words.push("--harmonics".into());
+        words.push("0".into());
+    }
     let exe = std::env::current_exe().context("cannot find the shellwave executable")?;
     let status = std::process::Command::new(exe)
         .args(&words)
