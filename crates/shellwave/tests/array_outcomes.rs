@@ -202,3 +202,36 @@ fn fe_table_10_psi_pulse_leaves_no_shell_switched() {
         r.final_mm
     );
 }
+
+/// Property and pin (docs/model.md, "The path-consistent mass"): the FE
+/// table carries its path mass, and on the tanh drive, whose response is
+/// quasi-static, the path mass leaves the outcome as it is (2 switched,
+/// shell 2 at 10.69 mm); under the 10 psi pulse it switches none either
+/// but brings the first arrival earlier.
+#[test]
+fn fe_table_path_mass_changes_nothing_under_tanh_and_speeds_the_pulse() {
+    let constant = chain(&["--t-end", "0.4s"]);
+    let path = chain(&["--t-end", "0.4s", "--mass-model", "path"]);
+    assert_eq!(path.switched, constant.switched);
+    assert_close(&path.final_mm, &constant.final_mm, 0.01, "tanh, path mass");
+    assert_close(
+        &path.final_mm[..2],
+        &[29.25, 10.69],
+        0.005,
+        "tanh, path mass",
+    );
+    let pc = chain(&["-s", "p10psi-forward", "--t-end", "0.2s"]);
+    let pp = chain(&[
+        "-s",
+        "p10psi-forward",
+        "--t-end",
+        "0.2s",
+        "--mass-model",
+        "path",
+    ]);
+    assert_eq!((pc.switched, pp.switched), (0, 0));
+    let (Some(tc), Some(tp)) = (pc.arrivals[0], pp.arrivals[0]) else {
+        panic!("no first arrival: {:?} {:?}", pc.arrivals, pp.arrivals);
+    };
+    assert!(tp < 0.7 * tc, "path mass {tp} s against {tc} s");
+}
