@@ -449,6 +449,33 @@ impl ScenarioFile {
             Some("right") | Some("backward") => Direction::Backward,
             Some(o) => bail!("{}: '{o}' is not left | right", dt("from")),
         };
+        // every drive value is parsed whatever the drive (an invalid one is
+        // an error naming it), and one the drive does not use is a warning
+        let drive_values = [
+            ("f", &d.f, Dimension::Frequency),
+            ("t0", &d.t0, Dimension::Time),
+            ("dp", &d.dp, Dimension::Pressure),
+            ("pulse_start", &d.pulse_start, Dimension::Time),
+            ("pulse", &d.pulse, Dimension::Time),
+        ];
+        for (name, value, dim) in &drive_values {
+            if let Some(v) = value {
+                v.si(&dt(name), *dim)?;
+            }
+        }
+        let (kind, used): (&str, &[&str]) = match d.excite.as_deref() {
+            None | Some("tanh") => ("tanh", &["f", "t0"]),
+            Some("pressure") => ("pressure", &["dp", "pulse_start", "pulse"]),
+            _ => ("none", &[]),
+        };
+        for (name, value, _) in &drive_values {
+            if value.is_some() && !used.contains(name) {
+                eprintln!(
+                    "warning: {} is ignored: the {kind} drive does not use it",
+                    dt(name)
+                );
+            }
+        }
         let excitation = match d.excite.as_deref() {
             None | Some("tanh") => Excitation::Tanh {
                 f: q(&d.f, dt("f"), Dimension::Frequency, 43.4)?,

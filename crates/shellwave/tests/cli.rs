@@ -501,3 +501,41 @@ fn shell_meridian_files_are_read_and_checked() {
     assert!(branches.contains("\nnatural,") && branches.contains("\ninverted,"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 22 (strict inputs, the drive): every drive value is parsed
+/// whatever the drive, and one the drive does not use is a warning.
+#[test]
+fn drive_values_are_parsed_whatever_the_drive_and_unused_ones_warned() {
+    let bad = shellwave(&["chain", "--dp", "10parsec", "--t-end", "0.01s"]);
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("dp") && err.contains("parsec"), "{err}");
+    let unused = shellwave(&["chain", "--dp", "10psi", "--t-end", "0.01s", "--json"]);
+    assert!(unused.status.success());
+    let err = String::from_utf8_lossy(&unused.stderr);
+    assert!(
+        err.contains("warning") && err.contains("dp is ignored") && err.contains("tanh"),
+        "{err}"
+    );
+    // and the other way round: a pulse ignores the tanh's f
+    let unused = shellwave(&[
+        "chain",
+        "-s",
+        "p10psi-forward",
+        "--f",
+        "50 Hz",
+        "--t-end",
+        "0.01s",
+        "--json",
+    ]);
+    assert!(
+        unused.status.success(),
+        "{}",
+        String::from_utf8_lossy(&unused.stderr)
+    );
+    let err = String::from_utf8_lossy(&unused.stderr);
+    assert!(
+        err.contains("f is ignored") && err.contains("pressure"),
+        "{err}"
+    );
+}
