@@ -181,7 +181,7 @@ pub fn harmonic_cases(quick: bool) -> Vec<VerificationCase> {
         },
     ));
     cases.push(case(
-        "harmonic n = 0 along the single shell's deflation",
+        "harmonic n = 0 along the single shell's branches",
         "points where n = 0's negative count differs from the axisymmetric one",
         Bound::AtMost,
         0.0,
@@ -193,23 +193,29 @@ pub fn harmonic_cases(quick: bool) -> Vec<VerificationCase> {
             }
             let shell = SingleShell::new(params)?;
             let p = &shell.problem;
-            let v0 = p.cavity_volume(&p.reference_state());
-            let mut state = p.reference_state();
             let mut lblt = SparseLblt::default();
             let (mut points, mut differ, mut unstable) = (0usize, 0usize, 0usize);
-            // deflate in 0.5 ml steps until the volume-controlled Newton
-            // stops (past the pressure minimum, toward the volume limit)
-            for k in 1..=40 {
-                let target = v0 - 0.5e-6 * k as f64;
-                let Ok((s, _, _)) = newton(p, &state, target, &Default::default()) else {
-                    break;
-                };
-                state = s;
-                let axi = state_stability(p, &state, target)?.free.negative;
-                let h0 = harmonic_inertia(p, &state, target, 0, &mut lblt)?.negative;
-                points += 1;
-                differ += usize::from(axi != h0);
-                unstable += usize::from(axi > 0);
+            // both branches in 0.5 ml steps until the volume-controlled
+            // Newton stops: the natural one deflated (past the pressure
+            // minimum, toward the volume limit), the inverted one inflated
+            let inverted = crate::analysis::find_inverted_state(&shell, &Default::default())
+                .state
+                .ok_or_else(|| ShellError::InvalidInput("no inverted state".into()))?;
+            for (start, sign) in [(p.reference_state(), -1.0), (inverted, 1.0)] {
+                let v_start = p.cavity_volume(&start);
+                let mut state = start;
+                for k in 1..=40 {
+                    let target = v_start + sign * 0.5e-6 * k as f64;
+                    let Ok((s, _, _)) = newton(p, &state, target, &Default::default()) else {
+                        break;
+                    };
+                    state = s;
+                    let axi = state_stability(p, &state, target)?.free.negative;
+                    let h0 = harmonic_inertia(p, &state, target, 0, &mut lblt)?.negative;
+                    points += 1;
+                    differ += usize::from(axi != h0);
+                    unstable += usize::from(axi > 0);
+                }
             }
             if points < 5 {
                 return Err(ShellError::InvalidInput(format!(
@@ -220,7 +226,8 @@ pub fn harmonic_cases(quick: bool) -> Vec<VerificationCase> {
                 differ as f64,
                 format!(
                     "default single shell, {} x {} mesh: {points} volume-controlled points \
-                     (0.5 ml apart), {unstable} of them unstable with the pressure held",
+                     (0.5 ml apart; the natural branch deflated, the inverted one inflated), \
+                     {unstable} of them unstable with the pressure held",
                     params.mesh.n_along, params.mesh.n_through
                 ),
             ))
