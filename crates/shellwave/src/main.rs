@@ -37,7 +37,27 @@ enum Command {
     Verify(commands::verify::VerifyArgs),
 }
 
+/// Writing to a closed stdout (`shellwave chain --list | head -1`) ends the
+/// program quietly with exit 0, as a Unix filter does, instead of the
+/// standard library's "failed printing to stdout" panic (issue 23).
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let text = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.contains("failed printing to stdout") && text.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_on_broken_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Chain(a)) => commands::chain::run(*a),

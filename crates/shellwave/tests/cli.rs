@@ -539,3 +539,22 @@ fn drive_values_are_parsed_whatever_the_drive_and_unused_ones_warned() {
         "{err}"
     );
 }
+
+/// Issue 23: writing to a closed stdout (`shellwave chain --list | head
+/// -1`) ends quietly with exit 0, not the standard library's panic.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_shellwave"))
+        .args(["chain", "--list"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // close the reading end before the child writes everything
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}
