@@ -226,19 +226,19 @@ pub struct Overrides {
     #[arg(long)]
     pub n: Option<usize>,
     /// shell mass, e.g. 30g
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub m: Option<String>,
     /// damping beta, e.g. 2.5kg/s
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta: Option<String>,
     /// tube segment length L_t, e.g. 28mm
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub lt: Option<String>,
     /// tube radius R, e.g. 25.4mm
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub r: Option<String>,
     /// shell-to-shell pitch for m/s (default: L_t)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub pitch: Option<String>,
     /// landscape: builtin:NAME | file:PATH.csv | quartic:ks=..,h=..,a=.. | biased:...
     #[arg(long)]
@@ -419,6 +419,58 @@ impl ScenarioFile {
         let r = q(&a.r, at("r"), Dimension::Length, 0.0254)?;
         let pitch = q(&a.pitch, at("pitch"), Dimension::Length, lt)?;
         let p_atm = q(&a.p_atm, at("p_atm"), Dimension::Pressure, chain::P_ATM)?;
+        // a bare number is SI: one far outside what the quantity can be is
+        // most likely a forgotten unit (issue 23)
+        if a.mass.is_some() {
+            plausible(
+                &at("mass"),
+                "shell mass",
+                mass,
+                PLAUSIBLE_MASS,
+                ("g", 1e-3),
+                "kg",
+            )?;
+        }
+        if a.lt.is_some() {
+            plausible(
+                &at("lt"),
+                "tube length",
+                lt,
+                PLAUSIBLE_LENGTH,
+                ("mm", 1e-3),
+                "m",
+            )?;
+        }
+        if a.r.is_some() {
+            plausible(
+                &at("r"),
+                "tube radius",
+                r,
+                PLAUSIBLE_LENGTH,
+                ("mm", 1e-3),
+                "m",
+            )?;
+        }
+        if a.pitch.is_some() {
+            plausible(
+                &at("pitch"),
+                "pitch",
+                pitch,
+                PLAUSIBLE_LENGTH,
+                ("mm", 1e-3),
+                "m",
+            )?;
+        }
+        if a.p_atm.is_some() {
+            plausible(
+                &at("p_atm"),
+                "atmospheric pressure",
+                p_atm,
+                PLAUSIBLE_P_ATM,
+                ("kPa", 1e3),
+                "Pa",
+            )?;
+        }
         let coupling = match a.coupling.as_deref() {
             None | Some("paper") => Coupling::Paper,
             Some("work") => Coupling::Work,
@@ -579,6 +631,41 @@ impl ScenarioFile {
         chain::validate(&sc).with_context(|| format!("scenario {}", self.origin))?;
         Ok(sc)
     }
+}
+
+/// Plausible shell masses (kg): 0.1 g to 10 kg.
+pub const PLAUSIBLE_MASS: (f64, f64) = (1e-4, 10.0);
+/// Plausible tube lengths, radii and pitches (m): 0.5 mm to 2 m.
+pub const PLAUSIBLE_LENGTH: (f64, f64) = (5e-4, 2.0);
+/// Plausible atmospheric pressures (Pa): 1 kPa to 10 MPa.
+pub const PLAUSIBLE_P_ATM: (f64, f64) = (1e3, 1e7);
+
+/// `value` (SI) of `what` inside `range`, else an error naming `field`,
+/// with the unit `hint.0` (`hint.1` of SI) suggested where the same number
+/// in it would be plausible. Non-positive values are left to the model's
+/// validation, whose message says why.
+fn plausible(
+    field: &str,
+    what: &str,
+    value: f64,
+    range: (f64, f64),
+    hint: (&str, f64),
+    si: &str,
+) -> Result<()> {
+    if value.is_nan() || value <= 0.0 || (range.0..=range.1).contains(&value) {
+        return Ok(());
+    }
+    let (unit, scale) = hint;
+    let suggestion = if (range.0..=range.1).contains(&(value * scale)) {
+        format!("; did you mean {value}{unit}?")
+    } else {
+        String::new()
+    };
+    bail!(
+        "{field}: {value} {si} is not a plausible {what} (expected {} to {} {si}){suggestion}",
+        range.0,
+        range.1
+    )
 }
 
 #[cfg(test)]

@@ -558,3 +558,36 @@ fn a_closed_stdout_ends_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+/// Issue 23 (units): a bare number far outside what the quantity can be is
+/// an error with the unit it was likely meant in; a negative one reaches
+/// the model's validation and gets its message.
+#[test]
+fn implausible_bare_numbers_are_refused_with_a_hint() {
+    for (args, hint) in [
+        (["--lt", "22"], "did you mean 22mm?"),
+        (["--m", "30"], "did you mean 30g?"),
+    ] {
+        let out = shellwave(&["chain", args[0], args[1], "--t-end", "0.01s"]);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("not a plausible") && err.contains(hint),
+            "{err}"
+        );
+    }
+    let out = shellwave(&["chain", "--lt", "-5mm", "--t-end", "0.01s"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("'lt'") && err.contains("must be a finite number > 0"),
+        "{err}"
+    );
+    // and the same numbers with their units run
+    let out = shellwave(&["chain", "--lt", "22mm", "--m", "30g", "--t-end", "0.01s"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
