@@ -17,6 +17,10 @@ use std::time::Instant;
 /// Largest number of energy records kept (older ones are thinned).
 const MAX_ENERGY_RECORDS: usize = 20_000;
 
+/// Fraction of the drive's input above which the paper coupling's
+/// non-conservative work is warned about (issue 23).
+pub const NONCONSERVATIVE_WARNING: f64 = 0.1;
+
 fn check_positive(name: &str, v: f64) -> Result<(), ChainError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -534,6 +538,23 @@ fn finish(
                 l.0
             ));
         }
+    }
+    // the paper coupling is not derived from a potential: say so when the
+    // work it does beyond the potential is a sizeable part of the input
+    if rec.track_energy
+        && sc.coupling == crate::params::Coupling::Paper
+        && energy.input_j.abs() > 0.0
+        && energy.nonconservative_j.abs() > NONCONSERVATIVE_WARNING * energy.input_j.abs()
+    {
+        warnings.push(format!(
+            "the paper coupling did {:.4} mJ of work beyond the potential, {:.0} % of the \
+             drive's input of {:.4} mJ: its forces do not derive from the shells' and the \
+             gas's energy; the work coupling (--coupling work) conserves energy, run it to \
+             see how the result changes",
+            energy.nonconservative_j * 1e3,
+            100.0 * energy.nonconservative_j.abs() / energy.input_j.abs(),
+            energy.input_j * 1e3
+        ));
     }
     if rec.max_outside > 0.0 {
         warnings.push(format!(

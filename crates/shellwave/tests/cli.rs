@@ -591,3 +591,44 @@ fn implausible_bare_numbers_are_refused_with_a_hint() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Issue 23 (energy honesty): on the stand-in with the default (paper)
+/// coupling the summary and the JSON warn of the work done beyond the
+/// potential; the work coupling does not warn.
+#[test]
+fn the_paper_couplings_extra_work_is_warned_about() {
+    let stand_in = "quartic:ks=250,h=0.015,a=1.1e-3";
+    let text = shellwave(&["chain", "--landscape", stand_in]);
+    assert!(text.status.success());
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        stdout.contains("the paper coupling did") && stdout.contains("--coupling work"),
+        "{stdout}"
+    );
+    let json = shellwave(&["chain", "--landscape", stand_in, "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let warned = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w.as_str().unwrap_or("").contains("beyond the potential"));
+    assert!(warned, "{}", v["warnings"]);
+    let work = shellwave(&[
+        "chain",
+        "--landscape",
+        stand_in,
+        "--coupling",
+        "work",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&work.stdout).unwrap();
+    assert!(
+        !v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap_or("").contains("beyond the potential")),
+        "{}",
+        v["warnings"]
+    );
+}
