@@ -476,6 +476,17 @@ impl Table {
         }
     }
 
+    /// The interval holding `u` (inside the range): O(1) on a uniform grid.
+    #[inline(always)]
+    fn interval(&self, u: f64) -> usize {
+        let last = self.packed.len() - 1;
+        match self.inv_dx {
+            // u >= x_0 here, so the cast is of a non-negative number
+            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
+            None => self.energy.interval(u),
+        }
+    }
+
     /// Whether the table carries a path-consistent mass.
     pub fn has_mass(&self) -> bool {
         self.mass.is_some()
@@ -492,11 +503,7 @@ impl Table {
         if u > self.hi.u {
             return Some((*m_hi, 0.0));
         }
-        let last = coeffs.len() - 1;
-        let i = match self.inv_dx {
-            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
-            None => self.energy.interval(u),
-        };
+        let i = self.interval(u);
         let [c0, c1, c2, c3] = coeffs[i];
         let t = u - self.packed[i][0];
         Some((
@@ -518,11 +525,7 @@ impl Table {
             let m = if u < self.lo.u { *m_lo } else { *m_hi };
             return [f, v, v1, m, 0.0];
         }
-        let last = self.packed.len() - 1;
-        let i = match self.inv_dx {
-            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
-            None => self.energy.interval(u),
-        };
+        let i = self.interval(u);
         let [x, f1, f2, f3, d0, d1, d2, d3] = self.packed[i];
         let [c0, c1, c2, c3] = coeffs[i];
         let t = u - x;
@@ -543,12 +546,7 @@ impl Table {
             let (v, v1) = self.dv2(u);
             return (f, v, v1);
         }
-        let last = self.packed.len() - 1;
-        let i = match self.inv_dx {
-            // u >= x_0 here, so the cast is of a non-negative number
-            Some(inv) => (((u - self.lo.u) * inv) as usize).min(last),
-            None => self.energy.interval(u),
-        };
+        let i = self.interval(u);
         let [x, f1, f2, f3, d0, d1, d2, d3] = self.packed[i];
         let t = u - x;
         (

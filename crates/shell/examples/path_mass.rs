@@ -19,14 +19,11 @@ use std::io::Write;
 
 /// `(dx^T M dx)` between two states, over the free displacement dofs.
 fn kinetic(problem: &Problem<NeoHookean>, m: &MassMatrix, a: &State, b: &State) -> f64 {
-    let mut dx = vec![0.0; m.size()];
-    for node in 0..problem.mesh.nodes.len() {
-        for c in 0..2 {
-            if let Some(i) = problem.equation(node, c) {
-                dx[i] = b.displacement[node][c] - a.displacement[node][c];
-            }
-        }
-    }
+    let (xa, xb) = (
+        problem.free_displacement_vector(a),
+        problem.free_displacement_vector(b),
+    );
+    let dx: Vec<f64> = xb.iter().zip(&xa).map(|(p, q)| p - q).collect();
     m.inner(&dx, &dx)
 }
 

@@ -456,7 +456,7 @@ pub fn harmonic_modes<M: Material>(
         y
     };
     // seeded start vectors, smooth in the dof index
-    let mut basis: Vec<Vec<f64>> = (0..width)
+    let start: Vec<Vec<f64>> = (0..width)
         .map(|c| {
             (0..n_free)
                 .map(|i| ((i as f64 + 1.0) * (c as f64 + 1.0) * 0.618_033_988_749_895).sin())
@@ -485,16 +485,32 @@ pub fn harmonic_modes<M: Material>(
         y.truncate(n_free);
         Ok(y)
     };
-    for c in 0..width {
-        basis[c] = apply(&basis[c])?;
-    }
+    let apply_all = |b: &[Vec<f64>]| -> Result<Vec<Vec<f64>>, ShellError> {
+        b.iter().map(|x| apply(x)).collect()
+    };
+    let mut basis = apply_all(&start)?;
     orthonormalise(&mut basis);
     let mut ritz: Vec<(f64, Vec<f64>)> = Vec::new();
+    // residuals of the Ritz pairs, from the same solves that start the
+    // next iteration (the basis is the Ritz vectors)
+    let residuals_of = |ritz: &[(f64, Vec<f64>)], tb: &[Vec<f64>]| -> Vec<f64> {
+        ritz.iter()
+            .zip(tb)
+            .map(|((lam, v), tv)| ritz_residual(tv, lam - sigma, v))
+            .collect()
+    };
+    let mut residuals: Option<Vec<f64>> = None;
     for _ in 0..60 {
-        let mut next = basis
-            .iter()
-            .map(|x| apply(x))
-            .collect::<Result<Vec<_>, _>>()?;
+        let tb = apply_all(&basis)?;
+        if !ritz.is_empty() {
+            let r = residuals_of(&ritz, &tb);
+            let converged = r.iter().take(count).all(|x| *x < 1e-7);
+            residuals = Some(r);
+            if converged {
+                break;
+            }
+        }
+        let mut next = tb;
         orthonormalise(&mut next);
         basis = next;
         // Rayleigh-Ritz on the span
@@ -518,20 +534,20 @@ pub fn harmonic_modes<M: Material>(
             })
             .collect();
         basis = ritz.iter().map(|(_, v)| v.clone()).collect();
-        let worst = ritz
-            .iter()
-            .take(count)
-            .map(|(lam, v)| apply(v).map(|tv| ritz_residual(&tv, *lam - sigma, v)))
-            .collect::<Result<Vec<_>, _>>()?
-            .into_iter()
-            .fold(0.0_f64, f64::max);
-        if worst < 1e-7 {
-            break;
-        }
+        residuals = None;
     }
+    let residuals = match residuals {
+        Some(r) => r,
+        // the iterations ran out after a Ritz step: its residuals
+        None => residuals_of(&ritz, &apply_all(&basis)?),
+    };
     let mut out = Vec::new();
-    for (lambda, v) in ritz.into_iter().filter(|(lam, _)| *lam < 0.0).take(count) {
-        let residual = ritz_residual(&apply(&v)?, lambda - sigma, &v);
+    for ((lambda, v), residual) in ritz
+        .into_iter()
+        .zip(residuals)
+        .filter(|((lam, _), _)| *lam < 0.0)
+        .take(count)
+    {
         let participation = crate::stability::participation_ratio(&v);
         let mut shape: Vec<[f64; 3]> = (0..problem.mesh.nodes.len())
             .map(|node| {

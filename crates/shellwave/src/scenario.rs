@@ -421,55 +421,56 @@ impl ScenarioFile {
         let p_atm = q(&a.p_atm, at("p_atm"), Dimension::Pressure, chain::P_ATM)?;
         // a bare number is SI: one far outside what the quantity can be is
         // most likely a forgotten unit (issue 23)
-        if a.mass.is_some() {
-            plausible(
-                &at("mass"),
+        for (given, field, what, value, range, hint, si) in [
+            (
+                &a.mass,
+                "mass",
                 "shell mass",
                 mass,
                 PLAUSIBLE_MASS,
                 ("g", 1e-3),
                 "kg",
-            )?;
-        }
-        if a.lt.is_some() {
-            plausible(
-                &at("lt"),
+            ),
+            (
+                &a.lt,
+                "lt",
                 "tube length",
                 lt,
                 PLAUSIBLE_LENGTH,
                 ("mm", 1e-3),
                 "m",
-            )?;
-        }
-        if a.r.is_some() {
-            plausible(
-                &at("r"),
+            ),
+            (
+                &a.r,
+                "r",
                 "tube radius",
                 r,
                 PLAUSIBLE_LENGTH,
                 ("mm", 1e-3),
                 "m",
-            )?;
-        }
-        if a.pitch.is_some() {
-            plausible(
-                &at("pitch"),
+            ),
+            (
+                &a.pitch,
+                "pitch",
                 "pitch",
                 pitch,
                 PLAUSIBLE_LENGTH,
                 ("mm", 1e-3),
                 "m",
-            )?;
-        }
-        if a.p_atm.is_some() {
-            plausible(
-                &at("p_atm"),
+            ),
+            (
+                &a.p_atm,
+                "p_atm",
                 "atmospheric pressure",
                 p_atm,
                 PLAUSIBLE_P_ATM,
                 ("kPa", 1e3),
                 "Pa",
-            )?;
+            ),
+        ] {
+            if given.is_some() {
+                plausible(&at(field), what, value, range, hint, si)?;
+            }
         }
         let coupling = match a.coupling.as_deref() {
             None | Some("paper") => Coupling::Paper,

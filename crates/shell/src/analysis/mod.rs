@@ -1545,47 +1545,33 @@ fn path_mass(
     use crate::dynamics::mass::{reference_volume, MassMatrix};
     let density = shell_mass / reference_volume(&problem.mesh)?;
     let m = MassMatrix::consistent(problem, density)?;
-    let state_of = |u: f64| pool.iter().find(|(w, _)| w.to_bits() == u.to_bits());
-    let with_state: Vec<usize> = (0..points.len())
-        .filter(|&k| state_of(points[k].u_pole_m).is_some())
+    // each point with a pooled state (by exact pole value): its index and
+    // its free displacements, computed once
+    let by_pole: std::collections::HashMap<u64, &State> =
+        pool.iter().map(|(w, st)| (w.to_bits(), st)).collect();
+    let with_state: Vec<(usize, Vec<f64>)> = (0..points.len())
+        .filter_map(|k| {
+            by_pole
+                .get(&points[k].u_pole_m.to_bits())
+                .map(|st| (k, problem.free_displacement_vector(st)))
+        })
         .collect();
-    let dofs = |s: &State| -> Vec<f64> {
-        let mut x = vec![0.0; m.size()];
-        for node in 0..problem.mesh.nodes.len() {
-            for c in 0..2 {
-                if let Some(i) = problem.equation(node, c) {
-                    x[i] = s.displacement[node][c];
-                }
-            }
-        }
-        x
-    };
     let gap = h / 200.0;
     let mut found = 0;
-    for (j, &k) in with_state.iter().enumerate() {
-        let u = points[k].u_pole_m;
+    for (j, (k, x)) in with_state.iter().enumerate() {
+        let (k, u) = (*k, points[*k].u_pole_m);
         // neighbours among the pooled points, far enough apart
-        let before = with_state[..j]
-            .iter()
-            .rev()
-            .find(|&&i| (points[i].u_pole_m - u).abs() >= gap);
-        let after = with_state[j + 1..]
-            .iter()
-            .find(|&&i| (points[i].u_pole_m - u).abs() >= gap);
-        let (a, b) = match (before, after) {
-            (Some(&a), Some(&b)) => (a, b),
-            (Some(&a), None) => (a, k),
-            (None, Some(&b)) => (k, b),
+        let far = |(i, _): &&(usize, Vec<f64>)| (points[*i].u_pole_m - u).abs() >= gap;
+        let before = with_state[..j].iter().rev().find(far);
+        let after = with_state[j + 1..].iter().find(far);
+        let ((a, xa), (b, xb)) = match (before, after) {
+            (Some((a, xa)), Some((b, xb))) => ((*a, xa), (*b, xb)),
+            (Some((a, xa)), None) => ((*a, xa), (k, x)),
+            (None, Some((b, xb))) => ((k, x), (*b, xb)),
             (None, None) => continue,
         };
-        let (Some((ua, sa)), Some((ub, sb))) =
-            (state_of(points[a].u_pole_m), state_of(points[b].u_pole_m))
-        else {
-            continue;
-        };
-        let (xa, xb) = (dofs(sa), dofs(sb));
-        let dx: Vec<f64> = xb.iter().zip(&xa).map(|(p, q)| p - q).collect();
-        let du = ub - ua;
+        let dx: Vec<f64> = xb.iter().zip(xa).map(|(p, q)| p - q).collect();
+        let du = points[b].u_pole_m - points[a].u_pole_m;
         points[k].mass_kg = Some(m.inner(&dx, &dx) / (du * du));
         found += 1;
     }

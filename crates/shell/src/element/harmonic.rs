@@ -313,32 +313,11 @@ pub fn harmonic_tangent<M: Material>(
     ))
 }
 
-/// A distorted, curved element; `r0` shifts it radially (0: on the axis).
-fn geometry(r0: f64) -> [[f64; 2]; 9] {
-    let mut x = [[0.0; 2]; 9];
-    for j in 0..3 {
-        for i in 0..3 {
-            let (s, t) = (i as f64 * 0.5, j as f64 * 0.5);
-            let bump = 0.04 * (s * (1.0 - s)) * (1.0 + t);
-            x[i + 3 * j] = [
-                r0 + s * (1.0 + 0.2 * t) + 0.1 * t * s,
-                t * 0.9 + 0.15 * s + bump,
-            ];
-        }
-    }
-    x
-}
+use super::distorted_element as geometry;
 
+/// The state of the harmonic checks on [`geometry`].
 fn base_state(on_axis: bool) -> ([[f64; 2]; 9], [f64; 3]) {
-    let mut u = [[0.0; 2]; 9];
-    for (a, ua) in u.iter_mut().enumerate() {
-        let s = a as f64;
-        *ua = [0.05 * (0.7 * s).sin(), -0.04 * (1.3 * s).cos()];
-        if on_axis && a % 3 == 0 {
-            ua[0] = 0.0;
-        }
-    }
-    (u, [1.3, -0.2, 0.15])
+    (super::distorted_displacements(on_axis), [1.3, -0.2, 0.15])
 }
 
 /// The 3D mixed energy of the element at the base state plus `eps`

@@ -453,17 +453,13 @@ pub fn material_fd_check() -> FdResult {
 /// A curved, distorted, randomly perturbed element; `r0 = 0` puts its
 /// `xi = -1` edge on the axis.
 fn fd_element_geometry(r0: f64, rng: &mut Rng) -> [[f64; 2]; 9] {
-    let mut x = [[0.0; 2]; 9];
-    for j in 0..3 {
-        for i in 0..3 {
-            let (s, t) = (i as f64 * 0.5, j as f64 * 0.5);
-            let bump = 0.04 * (s * (1.0 - s)) * (1.0 + t);
-            let mut r = r0 + s * (1.0 + 0.2 * t) + 0.1 * t * s;
-            if !(r0 == 0.0 && i == 0) {
-                r += 0.03 * rng.uniform();
-            }
-            x[i + 3 * j] = [r, t * 0.9 + 0.15 * s + bump + 0.03 * rng.uniform()];
+    let mut x = crate::element::distorted_element(r0);
+    for (a, xa) in x.iter_mut().enumerate() {
+        // node a = i + 3 j: the axis edge is i = 0
+        if !(r0 == 0.0 && a % 3 == 0) {
+            xa[0] += 0.03 * rng.uniform();
         }
+        xa[1] += 0.03 * rng.uniform();
     }
     x
 }
