@@ -131,8 +131,10 @@ pub struct Template {
     pub pole_nodes: Vec<usize>,
     /// Their weights (summing to one).
     pub pole_weights: Vec<f64>,
-    /// Node set and surface curve of the pole cap (the prescribed motion).
-    pub pole_cap: (&'static str, &'static str),
+    /// Surface curve and radius (m) of the pole cap: the area mean of `u_z`
+    /// over `r <= radius` of that curve is the pole coordinate and the
+    /// prescribed motion (the exact cap, whatever the mesh).
+    pub pole_cap: (&'static str, f64),
     /// Curve of the face toward the tube below (foot to pole).
     pub lower_face: &'static str,
     /// Curve of the face toward the tube above (foot to pole).
@@ -148,14 +150,15 @@ impl Template {
             ArrayShell::Double(params) => {
                 let mut one = DoubleShell::with_newton(*params, newton)?;
                 let (up, down, _) = one.stable_states(newton)?;
-                let (pn, pw) = one.pole_cap();
+                let cap = (double_names::BOND_CURVE, params.profile.thickness);
+                let (pole_nodes, pole_weights) = one.problem.cap_weights(cap.0, cap.1)?;
                 Ok(Self {
-                    pole_nodes: pn.to_vec(),
-                    pole_weights: pw.to_vec(),
+                    pole_nodes,
+                    pole_weights,
                     problem: one.problem,
                     down,
                     up,
-                    pole_cap: (double_names::POLE_CAP, double_names::BOND_CURVE),
+                    pole_cap: cap,
                     lower_face: double_names::CAVITY,
                     upper_face: double_names::UPPER,
                     rim_thickness: 2.0 * params.profile.thickness,
@@ -175,17 +178,15 @@ impl Template {
                         search.verdict
                     ))
                 })?;
-                let pole = one.pole_problem()?;
-                let Control::MeanDisplacement { nodes, weights, .. } = pole.control() else {
-                    return Err(ArrayError::Input("the single shell has no pole cap".into()));
-                };
+                let cap = (names::CAVITY, params.profile.thickness);
+                let (pole_nodes, pole_weights) = one.problem.cap_weights(cap.0, cap.1)?;
                 Ok(Self {
-                    pole_nodes: nodes.clone(),
-                    pole_weights: weights.clone(),
+                    pole_nodes,
+                    pole_weights,
                     up: one.problem.reference_state(),
                     problem: one.problem,
                     down,
-                    pole_cap: (names::POLE_CAP, names::CAVITY),
+                    pole_cap: cap,
                     lower_face: names::CAVITY,
                     upper_face: names::OUTER_SURFACE,
                     rim_thickness: params.profile.thickness,
@@ -364,6 +365,31 @@ fn replicate(one: &Mesh, upper: &str, n: usize) -> Mesh {
 }
 
 impl FeArray {
+    /// Which shell of a failed Newton solve is most out of balance: "; the
+    /// largest residual, F N, is at shell j (node at r = .., z = .. mm)",
+    /// shells counted from 1 at the inlet (`None` without a residual).
+    pub fn where_out_of_balance(&self, failure: &shell::solver::NewtonFailure) -> Option<String> {
+        let (i, g) = failure.worst(self.problem.free_displacements())?;
+        let Some(shell::Unknown::Displacement { node, component }) = self.problem.locate(i) else {
+            return None;
+        };
+        let j = self
+            .shells
+            .iter()
+            .rposition(|s| s.node_offset <= node)
+            .unwrap_or(0);
+        let x = self.problem.mesh.nodes.get(node)?;
+        Some(format!(
+            "; the largest residual, {:.3e} N ({}), is at shell {} (node at r = {:.2} mm, z = {:.2} mm \
+             of the reference)",
+            g.abs(),
+            if component == 0 { "radial" } else { "axial" },
+            j + 1,
+            x[0] * 1e3,
+            x[1] * 1e3
+        ))
+    }
+
     /// Builds the array: one double shell (flattened, glued, its stable
     /// states found), replicated `n` times, with its tubes and drive.
     pub fn build(params: ArrayParams, newton: &NewtonParams) -> Result<Self, ArrayError> {
@@ -480,9 +506,9 @@ impl FeArray {
             Excitation::Pressure { .. } | Excitation::None => problem.with_pressure_control(),
             Excitation::Tanh { .. } => {
                 prescribed = Some(driven_shell);
-                problem.with_surface_mean_displacement_control(
+                problem.with_cap_mean_displacement_control(
                     &format!("s{driven_shell}/{}", one.pole_cap.0),
-                    &format!("s{driven_shell}/{}", one.pole_cap.1),
+                    one.pole_cap.1,
                     1,
                 )?
             }

@@ -324,8 +324,12 @@ pub fn simulate(
             Ok(s) => s,
             Err(e) => {
                 stopped = Some(format!(
-                    "time step from t = {:.6e} s failed: {e}",
-                    motion.time
+                    "time step from t = {:.6e} s failed: {e}{}",
+                    motion.time,
+                    integrator
+                        .last_failure()
+                        .and_then(|f| array.where_out_of_balance(f))
+                        .unwrap_or_default()
                 ));
                 break;
             }

@@ -7,6 +7,7 @@ use array::{simulate, ArrayParams, ArrayShell, FeArray, Outcome, RunParams, Sile
 use chain::{Direction, Excitation, Outlet};
 use shell::dynamics::{Integrator, MassMatrix};
 use shell::mesh::shell::ShellMeshParams;
+use shell::shells::double::double_names::BOND_CURVE;
 
 /// `base` coarsened to 16 x 2.
 fn coarsened(base: ShellMeshParams) -> ShellMeshParams {
@@ -155,17 +156,31 @@ fn one_shell_between_endless_tubes_is_the_shell_alone() {
     let mut one = shell::shells::DoubleShell::new(coarse_double()).unwrap();
     let (_, down, _) = one.stable_states(&Default::default()).unwrap();
     let p = one.problem.clone().with_pressure_control();
+    let down_start = down.clone();
     let mass = MassMatrix::consistent(&p, a.density).unwrap();
     let r = fixed(&a, t_end, FIXED_STEP);
     let mut it = Integrator::new(&p, mass, r.damping, None, r.dynamics).unwrap();
-    let mut m = it.at_rest(&p, down, 0.0, 1e3).unwrap();
+    let mut m = it.at_rest(&p, down_start, 0.0, 1e3).unwrap();
     let mut h = r.dynamics.dt_initial;
     while m.time < t_end * (1.0 - 1e-12) {
         let s = it.advance(&p, &m, h, t_end - m.time, &|_| 1e3).unwrap();
         h = s.h_next;
         m = s.motion;
     }
-    let alone = one.pole_height(&m.state) + a.half_travel;
+    // the array's pole coordinate: the area mean of u_z over the exact cap
+    // r <= T of the bond surface
+    let (nodes, weights) = one
+        .problem
+        .cap_weights(BOND_CURVE, coarse_double().profile.thickness)
+        .unwrap();
+    let pole = |s: &shell::State| -> f64 {
+        nodes
+            .iter()
+            .zip(&weights)
+            .map(|(&n, &w)| w * s.displacement[n][1])
+            .sum()
+    };
+    let alone = pole(&m.state) - pole(&down);
     let in_array = o.shells[0].final_u_m;
     eprintln!("u alone {alone:.9e}, in the array {in_array:.9e}");
     assert!(
@@ -272,4 +287,28 @@ fn single_shells_sit_in_the_array() {
     for s in &o.shells {
         assert!((s.final_u_m / (2.0 * a.half_travel) - 1.0).abs() < 0.02);
     }
+}
+
+#[test]
+fn a_newton_failure_names_the_time_the_shell_and_the_residual() {
+    // 25 psi balloons the first shell's flank within a millisecond and
+    // the mesh gives out there: the run stops, keeps what it computed, and
+    // says when, where and how far out of balance
+    let (_, o) = run(
+        ArrayParams {
+            excitation: Excitation::Pressure {
+                dp: 25.0 * 6894.757,
+                start: 0.0,
+                duration: 0.1,
+            },
+            ..coarse(2)
+        },
+        5e-3,
+    );
+    let why = o.stopped.expect("stopped");
+    assert!(why.contains("failed"), "{why}");
+    assert!(why.contains("is at shell 1 "), "{why}");
+    assert!(why.contains("the largest residual"), "{why}");
+    assert!(o.t_reached > 0.0 && o.t_reached < 5e-3, "{}", o.t_reached);
+    assert!(o.time_steps > 10);
 }

@@ -65,6 +65,27 @@ pub enum Control {
     Pressure,
 }
 
+/// One unknown of a [`Problem`] ([`Problem::locate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unknown {
+    /// Component (0 = r, 1 = z) of a node's displacement.
+    Displacement {
+        /// Node index.
+        node: usize,
+        /// Component.
+        component: usize,
+    },
+    /// A pressure coefficient of an element.
+    ElementPressure {
+        /// Element index.
+        element: usize,
+    },
+    /// The gauge pressure of [`GasChamber`] `k`.
+    Chamber(usize),
+    /// The control's multiplier.
+    Control,
+}
+
 /// Displacements, element pressures and cavity pressure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {
@@ -426,6 +447,115 @@ impl<M: Material> Problem<M> {
         Ok((nodes, weights, area))
     }
 
+    /// The same problem under [`Control::MeanDisplacement`] of `component`
+    /// with the weights of the exact cap `r <= radius` of the reference
+    /// surface along the mesh curve `curve` ([`Self::cap_weights`]): `C` is
+    /// the area mean of the displacement over a cap of that radius, and the
+    /// multiplier a uniform traction on it, wherever the element boundaries
+    /// fall (the node-set patch of
+    /// [`Self::with_surface_mean_displacement_control`] ends at the last
+    /// element boundary inside the radius, so it changes with the mesh).
+    pub fn with_cap_mean_displacement_control(
+        mut self,
+        curve: &str,
+        radius: f64,
+        component: usize,
+    ) -> Result<Self, ShellError> {
+        if component > 1 {
+            return Err(ShellError::InvalidInput(format!(
+                "displacement control of unknown component {component}"
+            )));
+        }
+        let (nodes, weights) = self.cap_weights(curve, radius)?;
+        if !nodes
+            .iter()
+            .any(|&n| self.dof_map[2 * n + component].is_some())
+        {
+            return Err(ShellError::InvalidInput(format!(
+                "the cap r <= {radius} m of {curve:?} has no free dof of component {component}"
+            )));
+        }
+        self.control = Control::MeanDisplacement {
+            nodes,
+            weights,
+            component,
+        };
+        Ok(self)
+    }
+
+    /// The consistent weights `c_a = int_cap N_a dA / A_cap` of the cap
+    /// `r <= radius` (reference coordinates, `dA = 2 pi r ds`) of the mesh
+    /// curve `curve`: segments inside the cap count whole, the segment the
+    /// cap's edge crosses counts up to the crossing (the root of its
+    /// quadratic `r(s) = radius`). The nodes are those with nonzero weight.
+    /// Fails if the curve is missing, the radius is not positive or no part
+    /// of the curve lies within it.
+    pub fn cap_weights(
+        &self,
+        curve: &str,
+        radius: f64,
+    ) -> Result<(Vec<usize>, Vec<f64>), ShellError> {
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(ShellError::InvalidInput(format!(
+                "cap radius {radius} m must be positive"
+            )));
+        }
+        let segs = self.mesh.curve(curve);
+        if segs.is_empty() {
+            return Err(ShellError::InvalidInput(format!(
+                "curve {curve:?} is missing or empty"
+            )));
+        }
+        let mut acc: std::collections::BTreeMap<usize, f64> = Default::default();
+        let mut area = 0.0;
+        for seg in segs {
+            let r = seg.map(|n| self.mesh.nodes[n][0]);
+            // r(s) = c0 + c1 s + c2 s^2 through (-1, r0), (0, r1), (1, r2)
+            let (c0, c1, c2) = (r[1], 0.5 * (r[2] - r[0]), 0.5 * (r[0] + r[2]) - r[1]);
+            let mut cuts = vec![-1.0, 1.0];
+            let d = c0 - radius;
+            if c2.abs() < 1e-14 * (c1.abs() + c0.abs()) {
+                if c1 != 0.0 {
+                    cuts.push(-d / c1);
+                }
+            } else {
+                let disc = c1 * c1 - 4.0 * c2 * d;
+                if disc >= 0.0 {
+                    let q = -0.5 * (c1 + c1.signum() * disc.sqrt());
+                    cuts.push(q / c2);
+                    if q != 0.0 {
+                        cuts.push(d / q);
+                    }
+                }
+            }
+            cuts.retain(|s| (-1.0..=1.0).contains(s));
+            cuts.sort_by(f64::total_cmp);
+            for w in cuts.windows(2) {
+                let (s0, s1) = (w[0], w[1]);
+                let m = 0.5 * (s0 + s1);
+                if s1 - s0 < 1e-12 || c0 + c1 * m + c2 * m * m > radius {
+                    continue;
+                }
+                let (nodal, a) = self.segment_areas_on(seg, s0, s1);
+                area += a;
+                for k in 0..3 {
+                    *acc.entry(seg[k]).or_insert(0.0) += nodal[k];
+                }
+            }
+        }
+        if !(area.is_finite() && area > 0.0) {
+            return Err(ShellError::InvalidInput(format!(
+                "no part of curve {curve:?} lies within r <= {radius} m"
+            )));
+        }
+        let (nodes, weights) = acc
+            .into_iter()
+            .filter(|&(_, w)| w != 0.0)
+            .map(|(n, w)| (n, w / area))
+            .unzip();
+        Ok((nodes, weights))
+    }
+
     /// The same problem with the nodes of `set` kept above the rigid plane
     /// `z = 0` (frictionless, unilateral) by a penalty: the energy
     /// `k/2 sum_a A_a min(z_a, 0)^2` with `A_a` the nodes' tributary areas
@@ -672,9 +802,17 @@ impl<M: Material> Problem<M> {
     /// Tributary areas `int N_a dA` of the three nodes of a reference
     /// segment (`dA = 2 pi r ds`, 3-point Gauss), and its area.
     fn segment_areas(&self, seg: &[usize; 3]) -> ([f64; 3], f64) {
+        self.segment_areas_on(seg, -1.0, 1.0)
+    }
+
+    /// [`Self::segment_areas`] over the part `s0 <= s <= s1` of the
+    /// segment's parent interval.
+    fn segment_areas_on(&self, seg: &[usize; 3], s0: f64, s1: f64) -> ([f64; 3], f64) {
         let mut nodal = [0.0; 3];
         let mut area = 0.0;
-        for (s, ws) in gauss3() {
+        let (mid, half) = (0.5 * (s0 + s1), 0.5 * (s1 - s0));
+        for (xi, wx) in gauss3() {
+            let (s, ws) = (mid + half * xi, half * wx);
             let (n, dn) = lagrange2(s);
             let mut x = [0.0; 2];
             let mut dx = [0.0; 2];
@@ -825,6 +963,29 @@ impl<M: Material> Problem<M> {
     /// Number of free displacement dofs.
     pub fn free_displacements(&self) -> usize {
         self.n_free
+    }
+
+    /// What unknown `i` is: a nodal displacement, an element pressure, a
+    /// chamber's pressure or the control multiplier (`None` past the end).
+    pub fn locate(&self, i: usize) -> Option<Unknown> {
+        let n_el = PRESSURE_DOFS * self.mesh.elements.len();
+        if i < self.n_free {
+            let k = self.dof_map.iter().position(|d| *d == Some(i))?;
+            Some(Unknown::Displacement {
+                node: k / 2,
+                component: k % 2,
+            })
+        } else if i < self.n_free + n_el {
+            Some(Unknown::ElementPressure {
+                element: (i - self.n_free) / PRESSURE_DOFS,
+            })
+        } else if i < self.n_free + n_el + self.chambers.len() {
+            Some(Unknown::Chamber(i - self.n_free - n_el))
+        } else if i + 1 == self.unknowns() {
+            Some(Unknown::Control)
+        } else {
+            None
+        }
     }
 
     /// Total number of unknowns `n_u + 3 n_e + n_chambers + 1`.
@@ -1769,5 +1930,46 @@ mod tests {
         assert!(quarter_sphere()
             .with_surface_mean_displacement_control("inner", "nowhere", 1)
             .is_err());
+    }
+
+    #[test]
+    fn cap_weights_give_the_area_mean_over_the_exact_cap_on_every_mesh() {
+        // on a sphere of radius A the mean of z over the cap r <= a is
+        // (A + z1) / 2, z1 = sqrt(A^2 - a^2); a = 0.37 lies on no element
+        // boundary of these meshes
+        let a = 0.37_f64;
+        let exact = 0.5 * (1.0 + (1.0 - a * a).sqrt());
+        let mut errors = Vec::new();
+        for n in [4, 8, 16] {
+            let mesh = spherical_shell_quarter(1.0, 1.5, 1, n).unwrap();
+            let p = Problem::new(
+                mesh,
+                NeoHookean::new(1.0),
+                &[("axis", 0), ("symmetry", 1)],
+                "inner",
+            )
+            .unwrap()
+            .with_cap_mean_displacement_control("inner", a, 1)
+            .unwrap();
+            let Control::MeanDisplacement { nodes, weights, .. } = p.control() else {
+                panic!("not displacement control");
+            };
+            assert!((weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            for &nd in nodes {
+                // only the segments the cap reaches carry weight
+                assert!(p.mesh.nodes[nd][0] < a + std::f64::consts::FRAC_PI_2 / n as f64);
+            }
+            let mut s = p.reference_state();
+            for (u, x) in s.displacement.iter_mut().zip(&p.mesh.nodes) {
+                u[1] = x[1];
+            }
+            errors.push((p.controlled_value(&s) - exact).abs() / exact);
+            check_derivatives(&p, 0.05, |s| p.controlled_value(s));
+        }
+        // the quadratic arcs' geometric error, falling with the mesh
+        assert!(errors[2] < 2e-5 && errors[2] < errors[0], "{errors:?}");
+        let p = quarter_sphere();
+        assert!(p.clone().cap_weights("inner", 0.0).is_err());
+        assert!(p.clone().cap_weights("nowhere", 0.3).is_err());
     }
 }

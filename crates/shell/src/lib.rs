@@ -38,7 +38,7 @@ pub use analysis::{
     analyse_single, analyse_single_observed, AnalysisObserver, AnalysisParams, NoObserver,
     ShellAnalysis,
 };
-pub use assembly::{Problem, State};
+pub use assembly::{Problem, State, Unknown};
 pub use constraints::RimSupport;
 pub use continuation::{
     solve_volume_controlled, DisplacementControlParams, PathPoint, VolumeControlParams,

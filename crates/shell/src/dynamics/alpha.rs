@@ -41,7 +41,9 @@ use super::mass::{MassMatrix, SparseRows};
 use crate::assembly::{Evaluation, Problem, State};
 use crate::error::ShellError;
 use crate::material::Material;
-use crate::solver::{solve, LinearSystemSolver, NewtonInfo, NewtonParams, NonlinearSystem};
+use crate::solver::{
+    solve_traced, LinearSystemSolver, NewtonFailure, NewtonInfo, NewtonParams, NonlinearSystem,
+};
 
 /// The four parameters of the generalized-alpha method.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -276,6 +278,7 @@ pub struct Integrator<M> {
     stiffness_block: Option<SparseRows>,
     linear: LinearSystemSolver,
     length_scale: f64,
+    last_failure: Option<Box<NewtonFailure>>,
     _material: std::marker::PhantomData<M>,
 }
 
@@ -323,6 +326,7 @@ impl<M: Material> Integrator<M> {
             coefficients: Coefficients::chung_hulbert(params.rho_inf)?,
             linear: LinearSystemSolver::new(params.newton.linear_solver),
             length_scale: problem.mesh.length_scale(),
+            last_failure: None,
             params,
             mass,
             damping,
@@ -475,14 +479,21 @@ impl<M: Material> Integrator<M> {
                 target,
                 predictor,
             };
-            solve(&system, &start, &self.params.newton, &mut linear).map(|(s, ev, info)| {
+            solve_traced(&system, &start, &self.params.newton, &mut linear).map(|(s, ev, info)| {
                 let u = problem.free_displacement_vector(&s);
                 let (a, ud, v) = system.kinematics(&u);
                 (s, ev, info, a, ud, v)
             })
         };
         self.linear = linear;
-        let (state, mut ev, info, a, ud, v) = result?;
+        let (state, mut ev, info, a, ud, v) = match result {
+            Ok(r) => r,
+            Err(failure) => {
+                let error = failure.error.clone();
+                self.last_failure = Some(failure);
+                return Err(error);
+            }
+        };
         // the evaluation returned carries the inertia terms in its
         // residual; report the static one (energy and volume are static)
         ev.tangent = None;
@@ -504,6 +515,13 @@ impl<M: Material> Integrator<M> {
             info,
             error,
         ))
+    }
+
+    /// The last failed Newton solve of a step (its iterate and residual,
+    /// the inertia terms included): where a run that could not go on was
+    /// out of balance.
+    pub fn last_failure(&self) -> Option<&NewtonFailure> {
+        self.last_failure.as_deref()
     }
 
     /// One accepted step from `prev`, of at most `h_try` and `h_limit`

@@ -7,6 +7,8 @@ pub mod relax;
 pub mod system;
 
 pub use linear::{LinearSolver, LinearSystemSolver};
-pub use newton::{newton, newton_with, solve, NewtonInfo, NewtonParams};
+pub use newton::{
+    newton, newton_with, solve, solve_traced, NewtonFailure, NewtonInfo, NewtonParams,
+};
 pub use relax::{relax, RelaxParams, RelaxPoint, Relaxation};
 pub use system::{NonlinearSystem, Static};

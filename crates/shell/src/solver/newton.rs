@@ -106,14 +106,66 @@ pub fn solve<S: NonlinearSystem + ?Sized>(
     params: &NewtonParams,
     linear: &mut LinearSystemSolver,
 ) -> Result<(State, Evaluation, NewtonInfo), ShellError> {
+    solve_traced(system, start, params, linear).map_err(|f| f.error)
+}
+
+/// A failed [`solve`]: why, and the last iterate with its residual (the
+/// start's, if the first evaluation failed there is no residual), so that
+/// a caller can say where the imbalance sits.
+#[derive(Debug, Clone)]
+pub struct NewtonFailure {
+    /// Why.
+    pub error: ShellError,
+    /// The last accepted iterate.
+    pub state: State,
+    /// Its residual (empty when it could not be evaluated).
+    pub residual: Vec<f64>,
+}
+
+impl NewtonFailure {
+    /// The unknown with the largest `|residual|` among the first `n`
+    /// (the displacement rows, say), and that residual.
+    pub fn worst(&self, n: usize) -> Option<(usize, f64)> {
+        self.residual
+            .iter()
+            .take(n)
+            .copied()
+            .enumerate()
+            .filter(|(_, g)| g.is_finite())
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    }
+}
+
+/// [`solve`], keeping the last iterate on failure ([`NewtonFailure`]).
+pub fn solve_traced<S: NonlinearSystem + ?Sized>(
+    system: &S,
+    start: &State,
+    params: &NewtonParams,
+    linear: &mut LinearSystemSolver,
+) -> Result<(State, Evaluation, NewtonInfo), Box<NewtonFailure>> {
     let target = system.target();
-    let fail = |reason: String| ShellError::NoConvergence {
-        step: 0,
-        target,
-        reason,
+    let failure = |reason: String, state: &State, residual: &[f64]| {
+        Box::new(NewtonFailure {
+            error: ShellError::NoConvergence {
+                step: 0,
+                target,
+                reason,
+            },
+            state: state.clone(),
+            residual: residual.to_vec(),
+        })
+    };
+    let broken = |error: ShellError, state: &State, residual: &[f64]| {
+        Box::new(NewtonFailure {
+            error,
+            state: state.clone(),
+            residual: residual.to_vec(),
+        })
     };
     let mut state = start.clone();
-    let mut ev = system.evaluate(&state, true)?;
+    let mut ev = system
+        .evaluate(&state, true)
+        .map_err(|e| broken(e, start, &[]))?;
     let mut norm = system.residual_norm(&ev.residual);
     let mut info = NewtonInfo {
         iterations: 0,
@@ -122,10 +174,14 @@ pub fn solve<S: NonlinearSystem + ?Sized>(
     };
     while norm > params.tolerance {
         if info.iterations >= params.max_iterations {
-            return Err(fail(format!(
-                "{} iterations, residual {norm:e} > {:e}",
-                info.iterations, params.tolerance
-            )));
+            return Err(failure(
+                format!(
+                    "{} iterations, residual {norm:e} > {:e}",
+                    info.iterations, params.tolerance
+                ),
+                &state,
+                &ev.residual,
+            ));
         }
         // divergence detection: Newton near a regular solution gains
         // digits every iteration; two iterations that do not halve the
@@ -134,22 +190,32 @@ pub fn solve<S: NonlinearSystem + ?Sized>(
         if params.stagnation_check && k_it >= 4 {
             let r = &info.residual_norms;
             if r[k_it] > 0.5 * r[k_it - 2] {
-                return Err(fail(format!(
-                    "stagnating: residual {:e} after {k_it} iterations (was {:e} two \
-                     iterations before)",
-                    r[k_it],
-                    r[k_it - 2]
-                )));
+                return Err(failure(
+                    format!(
+                        "stagnating: residual {:e} after {k_it} iterations (was {:e} two \
+                         iterations before)",
+                        r[k_it],
+                        r[k_it - 2]
+                    ),
+                    &state,
+                    &ev.residual,
+                ));
             }
         }
-        let k = ev
-            .tangent
-            .as_ref()
-            .ok_or_else(|| fail("tangent missing".into()))?;
+        let Some(k) = ev.tangent.as_ref() else {
+            return Err(failure("tangent missing".into(), &state, &ev.residual));
+        };
         let rhs: Vec<f64> = ev.residual.iter().map(|g| -g).collect();
-        let dx = linear
-            .solve(k, &rhs)
-            .map_err(|e| fail(format!("iteration {}: {e}", info.iterations)))?;
+        let dx = match linear.solve(k, &rhs) {
+            Ok(dx) => dx,
+            Err(e) => {
+                return Err(failure(
+                    format!("iteration {}: {e}", info.iterations),
+                    &state,
+                    &ev.residual,
+                ))
+            }
+        };
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..=params.max_halvings {
@@ -167,22 +233,29 @@ pub fn solve<S: NonlinearSystem + ?Sized>(
         }
         let accepted = match accepted {
             Some((t, tev, tn)) if tev.tangent.is_none() => {
-                let full = system.evaluate(&t, true)?;
+                let full = system
+                    .evaluate(&t, true)
+                    .map_err(|e| broken(e, &state, &ev.residual))?;
                 Some((t, full, tn))
             }
             other => other,
         };
         let accepted = match accepted {
             None if params.levenberg_marquardt => {
-                levenberg_marquardt_step(system, &state, &ev, norm, params.linear_solver)?
+                levenberg_marquardt_step(system, &state, &ev, norm, params.linear_solver)
+                    .map_err(|e| broken(e, &state, &ev.residual))?
             }
             other => other,
         };
         let Some((s, e, n)) = accepted else {
-            return Err(fail(format!(
-                "line search failed at iteration {} (residual {norm:e})",
-                info.iterations
-            )));
+            return Err(failure(
+                format!(
+                    "line search failed at iteration {} (residual {norm:e})",
+                    info.iterations
+                ),
+                &state,
+                &ev.residual,
+            ));
         };
         state = s;
         ev = e;
