@@ -39,6 +39,7 @@
 //! One pass treats the slave nodes only; a two-pass pair (each curve
 //! slave to the other) keeps both surfaces' nodes out.
 
+pub mod harmonic;
 pub mod plate;
 
 use crate::element::shape::lagrange2;
@@ -78,7 +79,7 @@ pub struct ContactPoint {
 /// Closest point of the quadratic segment `x` to `p`: `(xi, distance^2)`
 /// with `xi` in `[-1, 1]` (the interior stationary point nearest `p`, or
 /// an end).
-fn closest(x: &[[f64; 2]; 3], p: [f64; 2]) -> (f64, f64) {
+pub(crate) fn closest(x: &[[f64; 2]; 3], p: [f64; 2]) -> (f64, f64) {
     let at = |xi: f64| {
         let (n, dn) = lagrange2(xi);
         let mut c = [0.0; 2];
@@ -184,6 +185,19 @@ impl SurfaceContact {
             -k * (d - g).powi(2) / (2.0 * d)
         } else {
             k * (g - 0.5 * d)
+        }
+    }
+
+    /// `psi''(g)` (Pa/m): the penalty `k` behind the master, ramping to 0
+    /// over the standoff.
+    pub fn stiffness_density(&self, g: f64) -> f64 {
+        let (k, d) = (self.stiffness, self.smoothing);
+        if g >= d {
+            0.0
+        } else if g >= 0.0 {
+            k * (d - g) / d
+        } else {
+            k
         }
     }
 

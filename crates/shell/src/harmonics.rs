@@ -11,7 +11,10 @@
 //!   chamber (their pressures at the state: for `n >= 1` the first
 //!   variation of a volume vanishes, so Boyle's stiffness and the volume
 //!   constraint act at `n = 0` only, and so does the pole-cap control);
-//! * a base contact's penalty on `b` where the node is in contact.
+//! * a base contact's penalty on `b` where the node is in contact;
+//! * the plate and surface contacts' penalties, with the contact
+//!   pressure's terms from the rings' hoop geometry
+//!   ([`crate::contact::harmonic`]).
 //!
 //! Supports: a dof held in the axisymmetric problem is held here (`a` with
 //! `u_r`, `b` with `u_z`), and `c` with `u_r` (a clamp holds the hoop
@@ -26,15 +29,13 @@
 //! the axisymmetric tangent of [`Problem::evaluate`] and its classification
 //! in [`crate::stability`].
 //!
-//! Surface and plate contacts (the tunable shell) are not in `K_n` yet: a
-//! problem with them is refused.
-//!
 //! `n = 0` is accepted as a check ([`harmonic_tangent`]): its inertia is
 //! the pressure-held axisymmetric one (the torsion is stable), which
 //! `shellwave verify` compares along the single shell's path.
 
 use crate::assembly::{Control, Problem, State, Tangent};
 use crate::cavity::segment_volume_harmonic;
+use crate::contact::harmonic::{plate_node_harmonic, surface_point_harmonic};
 use crate::element::harmonic::{harmonic_points, theta_weight, HarmonicParts, HARMONIC_DOFS};
 use crate::element::q9p1::PRESSURE_DOFS;
 use crate::error::ShellError;
@@ -144,11 +145,6 @@ fn tangent_from_points<M: Material>(
                 .into(),
         ));
     }
-    if !problem.surface_contacts().is_empty() || !problem.plate_contacts().is_empty() {
-        return Err(ShellError::InvalidInput(
-            "the harmonic tangents do not include surface or plate contacts yet".into(),
-        ));
-    }
     let (slots, n_free) = dof_map(problem, n);
     let mesh = &problem.mesh;
     let n_e = mesh.elements.len();
@@ -251,6 +247,53 @@ fn tangent_from_points<M: Material>(
             }
             if let Some((i, ci)) = slots[3 * node + 1] {
                 push(&mut k, i, i, ratio * c.stiffness * w * ci * ci);
+            }
+        }
+    }
+    // contact penalties (crate::contact::harmonic)
+    let pos = |node: usize| -> [f64; 2] {
+        [
+            mesh.nodes[node][0] + state.displacement[node][0],
+            mesh.nodes[node][1] + state.displacement[node][1],
+        ]
+    };
+    for c in problem.plate_contacts() {
+        for (&node, &w) in c.nodes.iter().zip(&c.weights) {
+            let block = plate_node_harmonic(c, pos(node), w, n);
+            for d1 in 0..3 {
+                let Some((i, ci)) = slots[3 * node + d1] else {
+                    continue;
+                };
+                for d2 in 0..3 {
+                    if let Some((j, cj)) = slots[3 * node + d2] {
+                        if block[d1][d2] != 0.0 {
+                            push(&mut k, i, j, ci * cj * block[d1][d2]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for c in problem.surface_contacts() {
+        for pt in c.active(&pos) {
+            let Ok(slave) = c.nodes.binary_search(&pt.nodes[0]) else {
+                continue;
+            };
+            let mut coords = [0.0; 8];
+            for (a, &node) in pt.nodes.iter().enumerate() {
+                let x = pos(node);
+                coords[2 * a] = x[0];
+                coords[2 * a + 1] = x[1];
+            }
+            let block = surface_point_harmonic(c, &coords, pt.xi, c.weights[slave], n);
+            let dofs: [Slot; 12] = std::array::from_fn(|d| slots[3 * pt.nodes[d / 3] + d % 3]);
+            for (d1, s1) in dofs.iter().enumerate() {
+                let Some((i, ci)) = *s1 else { continue };
+                for (d2, s2) in dofs.iter().enumerate() {
+                    if let Some((j, cj)) = *s2 {
+                        push(&mut k, i, j, ci * cj * block[d1][d2]);
+                    }
+                }
             }
         }
     }

@@ -72,15 +72,6 @@ pub struct NonAxisymmetricOnset {
     pub mesh_scale: bool,
 }
 
-/// `Ok` where the harmonic tangents cover `problem`, else why not.
-pub(crate) fn supported(problem: &Problem<NeoHookean>) -> Result<(), String> {
-    if !problem.surface_contacts().is_empty() || !problem.plate_contacts().is_empty() {
-        Err("the harmonic tangents do not include surface or plate contacts yet".into())
-    } else {
-        Ok(())
-    }
-}
-
 /// Negative modes asked of [`harmonic_modes`] at most (the global one is
 /// among the lowest few where a harmonic first goes unstable).
 const MODES_PER_HARMONIC: usize = 4;

@@ -864,15 +864,7 @@ pub(crate) fn analyse_case(
     observer.path(&path);
     lap("snaps", &mut timings);
     // 4. stationary states
-    let n_harmonics = match harmonic::supported(problem) {
-        Ok(()) => params.harmonics,
-        Err(why) => {
-            if params.harmonics > 0 {
-                notes.push(format!("harmonics not checked: {why}"));
-            }
-            0
-        }
-    };
+    let n_harmonics = params.harmonics;
     let mut stationary = Vec::new();
     let classify = |s: &State, source: String| -> Result<StationaryState, ShellError> {
         let v = problem.cavity_volume(s);

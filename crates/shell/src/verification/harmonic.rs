@@ -1,5 +1,5 @@
 //! The checks of the harmonic tangents (issue 19) for `shellwave verify`:
-//! the element against the 3D energy, the classical buckling of a thin
+//! the element and the contact penalties against the 3D energy, the classical buckling of a thin
 //! sphere, the stability of a thick sphere, and `n = 0` against the
 //! axisymmetric classification along the single shell's path.
 
@@ -109,6 +109,23 @@ pub fn harmonic_cases(quick: bool) -> Vec<VerificationCase> {
                 e,
                 "distorted curved Q9/P1 element, theta trapezoidal on 4 n + 8 points, h = 1e-4"
                     .into(),
+            ))
+        },
+    ));
+    cases.push(case(
+        "harmonic contact penalties (plates n = 0, 1, 3; surfaces n = 1, 2, 5)",
+        "max rel. error against the 3D energy's second difference; |K t| / |K| of a translation",
+        Bound::AtMost,
+        super::FD_TOLERANCE,
+        || {
+            let e = crate::contact::harmonic::second_difference_error();
+            let t = crate::contact::harmonic::translation_residual();
+            Ok((
+                e.max(t),
+                format!(
+                    "mean over 4 n + 4 angles of the ring's penalty, h = 2e-4 and 1e-4 \
+                     extrapolated: {e:.1e}; the n = 1 rigid translation of a surface pair: {t:.1e}"
+                ),
             ))
         },
     ));
