@@ -53,3 +53,51 @@ fn empty_cavities_give_mirror_states_and_water_biases_them() {
         assert!(w.penetration(s, 1e-7).is_none());
     }
 }
+
+#[test]
+fn the_outer_cap_tilts_under_suction_before_the_double_shell_moves() {
+    // the empty stack (12 x 2), volume drawn from the outer cavity: stable
+    // to n = 1, 2 at the natural state, unstable to n = 1 (the soft outer
+    // cap tilting; contacts in the harmonic tangents) by -3.5 ml, while
+    // the double shell's pole has moved by under 2 mm (docs/fe.md: from
+    // -2.46 ml, 0.57 of the pressure minimum, on the default mesh)
+    let mut t = TunableShell::new(coarse(0.0)).unwrap();
+    let (nat, _, _) = t.stable_states(&NewtonParams::default()).unwrap();
+    let p = &t.problem;
+    let v0 = p.cavity_volume(&nat);
+    let scan =
+        |s: &shell::State, target: f64| shell::harmonics::harmonic_scan(p, s, target, 2).unwrap();
+    assert!(scan(&nat, v0).iter().all(|(_, i)| i.negative == 0));
+    // volume steps from the natural state, halved where Newton fails
+    let target = v0 - 3.5e-6;
+    let (mut state, mut v, mut dv) = (nat.clone(), v0, -0.1e-6);
+    let mut onset = None;
+    while v > target {
+        let next = (v + dv).max(target);
+        match shell::solver::newton(p, &state, next, &NewtonParams::default()) {
+            Ok((s, _, _)) => {
+                state = s;
+                v = next;
+                if onset.is_none() && scan(&state, v)[0].1.negative > 0 {
+                    onset = Some(v - v0);
+                }
+            }
+            Err(e) => {
+                dv *= 0.5;
+                assert!(dv.abs() > 1e-10, "stuck at {v}: {e}");
+            }
+        }
+    }
+    assert!(
+        state.cavity_pressure < 0.0,
+        "suction: {}",
+        state.cavity_pressure
+    );
+    let moved = (t.pole_height(&state) - t.pole_height(&nat)).abs();
+    assert!(moved < 2e-3, "the double shell's pole moved {moved}");
+    let inertia = scan(&state, target);
+    assert!(inertia[0].1.negative >= 1, "n = 1: {:?}", inertia[0]);
+    let onset = onset.expect("an onset");
+    eprintln!("n = 1 from dV = {:.3} ml", onset * 1e6);
+    assert!(onset < -1.5e-6, "n = 1 from {onset}");
+}

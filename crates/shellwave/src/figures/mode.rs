@@ -164,6 +164,14 @@ pub fn draw_harmonic_mode(
         }
         s_along.push(acc * mm);
     }
+    // the mode as stored is unit in the solver's scaled norm: draw it
+    // with its largest displacement component 1, as the axis says
+    let peak = mode
+        .shape
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     let mut amps = Figure::new(
         "Mode amplitudes along the boundary",
         "arc length along the section's boundary (mm)",
@@ -183,7 +191,7 @@ pub fn draw_harmonic_mode(
                 s_along.clone(),
                 longest
                     .iter()
-                    .map(|&k| mode.shape[k][c])
+                    .map(|&k| mode.shape[k][c] / peak)
                     .collect::<Vec<_>>(),
             )
             .color(c),
