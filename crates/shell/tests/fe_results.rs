@@ -1,4 +1,4 @@
-//! The FE results that README.md and docs/fe.md state, checked on the
+//! The FE results that docs/status.md and docs/fe.md state, checked on the
 //! meshes they were made on (release mode: `cargo test --release -p shell
 //! --test fe_results -- --ignored`; CI runs them).
 //!
@@ -110,7 +110,7 @@ fn single() -> &'static ShellAnalysis {
     })
 }
 
-/// Regression pin of docs/fe.md "The fabricated shell" and the README's
+/// Regression pin of docs/fe.md "The fabricated shell" and docs/status.md's
 /// Status: the inverted pole, U_b, U_r and the limit pressures.
 #[test]
 #[ignore = "release, 15 s: the fabricated single shell on the default mesh"]
@@ -209,7 +209,7 @@ fn double() -> &'static Double {
     })
 }
 
-/// Regression pin of the README's Status and data/README.md: H_d, U_b and
+/// Regression pin of docs/status.md and data/README.md: H_d, U_b and
 /// the limit pressures of `builtin:paper-double`'s analysis.
 #[test]
 #[ignore = "release, 60 s: the array's double shell on the default mesh"]
@@ -285,7 +285,7 @@ fn double_shell_indices_and_barrier_by_the_work_of_the_path() {
     assert!(rel(w, ub) < 2e-3);
 }
 
-/// Mesh convergence of U_b (README: -0.17 and -0.26 % on 48 x 6 and
+/// Mesh convergence of U_b (docs/status.md: -0.17 and -0.26 % on 48 x 6 and
 /// 64 x 8), with the up state of index 0 and the saddle of index 1 on
 /// every refined mesh.
 #[test]

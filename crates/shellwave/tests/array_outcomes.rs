@@ -1,4 +1,4 @@
-//! The array outcomes that README.md and docs/model.md report, through the
+//! The array outcomes that docs/status.md and docs/model.md report, through the
 //! command line (`shellwave chain --json`). Each test says what it does:
 //! * **pin**: a regression pin of the reported number (switched counts,
 //!   first arrivals, final poles), at the digits the docs print;
@@ -56,7 +56,7 @@ fn assert_close(got: &[f64], expected: &[f64], tol: f64, what: &str) {
     }
 }
 
-/// Pin (README "The arrays on the FE landscape", docs/model.md): on the FE
+/// Pin (docs/status.md "The arrays on the FE landscape", docs/model.md): on the FE
 /// table the published N = 10 tanh drive reaches only the driven shell;
 /// each shell ahead stops at about half the travel of the one before it.
 /// Property: shell 2 ends past its saddle (9.86 mm) and short of its other
@@ -99,7 +99,7 @@ fn fe_table_n10_backward_reaches_only_the_driven_shell() {
 }
 
 /// Pin: N = 12 and the charged tunable shell (12 + 1) on the FE table: one
-/// arrival either way (README "Tunable shells").
+/// arrival either way (docs/status.md "Tunable shells").
 #[test]
 fn fe_table_n12_and_tunable_arrays_reach_only_the_driven_shell() {
     for scenario in ["n12-forward", "tunable-12p1-forward"] {
@@ -108,7 +108,7 @@ fn fe_table_n12_and_tunable_arrays_reach_only_the_driven_shell() {
     }
 }
 
-/// Pin (README, figure 8): on the analytic stand-in the same drive switches
+/// Pin (docs/status.md, figure 8): on the analytic stand-in the same drive switches
 /// all 10, with these arrival times. Property: the backward wave is the
 /// forward one mirrored, arrival for arrival.
 #[test]
@@ -142,7 +142,7 @@ fn stand_in_n10_switches_all_ten_and_mirrors() {
     }
 }
 
-/// Pin (README "Tunable shells", figure 14): on the stand-in array the
+/// Pin (docs/status.md "Tunable shells", figure 14): on the stand-in array the
 /// charged tunable shell at position 7 stops the wave from either end after
 /// 4 of 13 shells, where the 12 shells alone switch all 12; the shells
 /// ahead of it stop part-way (30, 25.5, 20.8, 15.8, 10.8, 5.9 mm) and the
