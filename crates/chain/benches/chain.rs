@@ -12,6 +12,12 @@
 //!   `n500_table` is the cost of the position-dependent mass in the
 //!   right-hand side (issue 20: at most 1.3).
 //!
+//! * `n500_quartic_one_special` / `n500_table_one_special`: `n500_quartic`
+//!   and `n500_table` with shell 250's landscape a separate instance of the
+//!   same law (so the same trajectory and steps): an array with one special
+//!   shell, as with a tunable one; the ratio to the homogeneous case is the
+//!   cost of the second law group (issue 24: within 10 %).
+//!
 //! The same problems are solved with scipy by
 //! `scripts/peer/compare_scipy.py`, which prints the side-by-side figures.
 //! Energy tracking is off here, as in the scipy peer.
@@ -65,6 +71,14 @@ fn benches(c: &mut Criterion) {
     g.bench_function("n500_quartic", |b| b.iter(|| simulate(black_box(&q))));
     let t = n500(table_landscape());
     g.bench_function("n500_table", |b| b.iter(|| simulate(black_box(&t))));
+    for (name, land) in [
+        ("n500_quartic_one_special", standin_quartic()),
+        ("n500_table_one_special", table_landscape()),
+    ] {
+        let mut one = n500(land.clone());
+        one.shells[250].landscape = Arc::new((*land).clone());
+        g.bench_function(name, |b| b.iter(|| simulate(black_box(&one))));
+    }
     let mut pm = n500(table_with_constant_mass());
     pm.mass_model = MassModel::Path;
     g.bench_function("n500_table_path_mass", |b| {

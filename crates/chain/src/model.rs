@@ -41,8 +41,11 @@ pub struct Model {
     pub damping: Vec<f64>,
     /// per shell, 1/kg
     pub inv_mass: Vec<f64>,
-    /// every shell shares one landscape (fast path)
-    pub homogeneous: bool,
+    /// the distinct laws (by instance) and the shells that use each: the
+    /// right-hand side runs one monomorphic loop per group, so one special
+    /// shell (a tunable one) does not send the whole array down a
+    /// per-shell dispatch
+    pub groups: Vec<LawGroup>,
     /// per shell: initial displacement u^0
     pub u0: Vec<f64>,
     /// per shell: dV(u^0)
@@ -63,6 +66,35 @@ pub struct Model {
     pub excitation: Excitation,
     /// constant or path-consistent mass
     pub mass_model: MassModel,
+}
+
+/// Shells sharing one landscape instance.
+#[derive(Debug, Clone)]
+pub struct LawGroup {
+    /// the landscape
+    pub landscape: Arc<Landscape>,
+    /// its shells, as ascending runs of consecutive indices (one run for a
+    /// homogeneous array: the loops stay over contiguous slices)
+    pub shells: Vec<std::ops::Range<usize>>,
+}
+
+/// The shells grouped by landscape instance ([`Arc::ptr_eq`]), in order of
+/// first appearance.
+fn law_groups(landscapes: &[Arc<Landscape>]) -> Vec<LawGroup> {
+    let mut groups: Vec<LawGroup> = Vec::new();
+    for (s, l) in landscapes.iter().enumerate() {
+        match groups.iter_mut().find(|g| Arc::ptr_eq(&g.landscape, l)) {
+            Some(g) => match g.shells.last_mut() {
+                Some(run) if run.end == s => run.end += 1,
+                _ => g.shells.push(s..s + 1),
+            },
+            None => groups.push(LawGroup {
+                landscape: l.clone(),
+                shells: vec![s..s + 1],
+            }),
+        }
+    }
+    groups
 }
 
 /// Scratch buffers for one evaluation of the forces.
@@ -147,10 +179,9 @@ impl Model {
             .zip(&u0)
             .map(|(l, &u)| l.energy(u))
             .collect();
-        let homogeneous = landscapes.iter().all(|l| Arc::ptr_eq(l, &landscapes[0]));
         Model {
             layout,
-            homogeneous,
+            groups: law_groups(&landscapes),
             inv_mass: sc.shells.iter().map(|s| 1.0 / s.mass).collect(),
             mass: sc.shells.iter().map(|s| s.mass).collect(),
             damping: sc.shells.iter().map(|s| s.damping).collect(),
@@ -202,74 +233,81 @@ impl Model {
     /// index of a collapsed tube, if any.
     #[inline]
     pub fn evaluate(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
-        if self.mass_model == MassModel::Path {
-            if let Some(Law::Table(tab)) = self.shared_law() {
-                // one table look-up for force, volume and mass
-                self.load_state(t, y, sc);
-                for s in 0..self.layout.n {
-                    let [f, v, v1, m, dm] = tab.force_volume_mass(sc.u[s]);
-                    sc.force[s] = f;
-                    sc.dv[s] = v - self.dv0[s];
-                    sc.dv_slope[s] = v1;
-                    sc.mass[s] = m;
-                    sc.mass_slope[s] = dm;
-                }
-                return self.tube_pressures(dp_in, sc);
-            }
-        }
-        match self.shared_law() {
-            Some(Law::Quartic(q)) => self.evaluate_with(t, y, dp_in, sc, |_, u| ForceVolume {
-                force: q.force(u),
-                dv: q.a * u,
-                dv_slope: q.a,
-            }),
-            Some(Law::Table(tab)) => self.evaluate_with(t, y, dp_in, sc, |_, u| {
-                let (force, dv, dv_slope) = tab.force_and_volume(u);
-                ForceVolume {
-                    force,
-                    dv,
-                    dv_slope,
-                }
-            }),
-            _ => self.evaluate_with(t, y, dp_in, sc, |s, u| self.landscapes[s].force_volume(u)),
-        }
-    }
-
-    /// The law every shell shares, if the array is homogeneous.
-    #[inline]
-    fn shared_law(&self) -> Option<&Law> {
-        self.homogeneous.then(|| self.landscapes[0].law())
-    }
-
-    /// [`Model::evaluate`] with the landscape evaluation `law(shell, u)`
-    /// (monomorphised for homogeneous arrays: no per-shell dispatch).
-    #[inline(always)]
-    fn evaluate_with<F: Fn(usize, f64) -> ForceVolume>(
-        &self,
-        t: f64,
-        y: &[f64],
-        dp_in: f64,
-        sc: &mut Scratch,
-        law: F,
-    ) -> Option<usize> {
-        let n = self.layout.n;
         self.load_state(t, y, sc);
-        for s in 0..n {
-            let fv = law(s, sc.u[s]);
-            sc.force[s] = fv.force;
-            sc.dv[s] = fv.dv - self.dv0[s];
-            sc.dv_slope[s] = fv.dv_slope;
-        }
-        if self.mass_model == MassModel::Path {
-            for s in 0..n {
-                let (m, dm) = self.landscapes[s]
-                    .path_mass(sc.u[s])
-                    .unwrap_or((self.mass[s], 0.0));
-                sc.mass[s] = m;
-                sc.mass_slope[s] = dm;
+        let path_mass = self.mass_model == MassModel::Path;
+        for g in &self.groups {
+            for run in &g.shells {
+                let run = run.clone();
+                match g.landscape.law() {
+                    Law::Quartic(q) => self.fill(run.clone(), sc, |u| ForceVolume {
+                        force: q.force(u),
+                        dv: q.a * u,
+                        dv_slope: q.a,
+                    }),
+                    Law::Table(tab) if path_mass && tab.has_mass() => {
+                        // one table look-up for force, volume and mass
+                        for s in run {
+                            let [f, v, v1, m, dm] = tab.force_volume_mass(sc.u[s]);
+                            sc.force[s] = f;
+                            sc.dv[s] = v - self.dv0[s];
+                            sc.dv_slope[s] = v1;
+                            sc.mass[s] = m;
+                            sc.mass_slope[s] = dm;
+                        }
+                        continue;
+                    }
+                    Law::Table(tab) => self.fill(run.clone(), sc, |u| {
+                        let (force, dv, dv_slope) = tab.force_and_volume(u);
+                        ForceVolume {
+                            force,
+                            dv,
+                            dv_slope,
+                        }
+                    }),
+                    _ => self.fill(run.clone(), sc, |u| g.landscape.force_volume(u)),
+                }
+                if path_mass {
+                    for s in run {
+                        let (m, dm) = g
+                            .landscape
+                            .path_mass(sc.u[s])
+                            .unwrap_or((self.mass[s], 0.0));
+                        sc.mass[s] = m;
+                        sc.mass_slope[s] = dm;
+                    }
+                }
             }
         }
         self.tube_pressures(dp_in, sc)
+    }
+
+    /// The shells' part of [`Model::evaluate`] for the consecutive shells
+    /// `run` of one law `law(u)` (monomorphised, over contiguous slices: no
+    /// per-shell dispatch or bounds checks).
+    #[inline(always)]
+    fn fill<F: Fn(f64) -> ForceVolume>(
+        &self,
+        run: std::ops::Range<usize>,
+        sc: &mut Scratch,
+        law: F,
+    ) {
+        let u = &sc.u[run.clone()];
+        let dv0 = &self.dv0[run.clone()];
+        let force = &mut sc.force[run.clone()];
+        let dv = &mut sc.dv[run.clone()];
+        let slope = &mut sc.dv_slope[run];
+        for ((((f, d), sl), &uu), &d0) in force
+            .iter_mut()
+            .zip(dv.iter_mut())
+            .zip(slope.iter_mut())
+            .zip(u)
+            .zip(dv0)
+        {
+            let fv = law(uu);
+            *f = fv.force;
+            *d = fv.dv - d0;
+            *sl = fv.dv_slope;
+        }
     }
 
     /// The free shells' `u, v` from `y` and the prescribed shell's motion.
