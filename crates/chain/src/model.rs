@@ -90,7 +90,7 @@ fn law_groups(landscapes: &[Arc<Landscape>]) -> Vec<LawGroup> {
             },
             None => groups.push(LawGroup {
                 landscape: l.clone(),
-                shells: vec![s..s + 1],
+                shells: std::iter::once(s..s + 1).collect(),
             }),
         }
     }
