@@ -37,6 +37,24 @@ pub enum ShellError {
         /// Why (iterations exhausted, line search failed, ...).
         reason: String,
     },
+    /// A continuation in a parameter (flattening, thickness, injection, a
+    /// contact ramp) could not go on: where it got to, and why.
+    #[error("{what} stalled {reason}")]
+    Stalled {
+        /// What was being continued.
+        what: String,
+        /// Where it stopped and the last failure.
+        reason: String,
+    },
+    /// A state the analysis looks for (a stable state, a saddle, the
+    /// inverted state) was not found.
+    #[error("{what} not found: {reason}")]
+    NotFound {
+        /// What was looked for.
+        what: String,
+        /// Where it was looked for.
+        reason: String,
+    },
     /// Invalid input (mesh, settings).
     #[error("invalid input: {0}")]
     InvalidInput(String),

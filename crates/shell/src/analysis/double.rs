@@ -79,11 +79,10 @@ fn saddle_by_thickness(
     };
     let a = analyse_double_with(&mut thin, &thin_params, false, &NoObserver)?;
     let Some(saddle) = a.analysis.saddle_state else {
-        return Err(ShellError::NoConvergence {
-            step: 0,
-            target: p.profile.thickness,
+        return Err(ShellError::NotFound {
+            what: "a saddle".into(),
             reason: format!(
-                "the same shell at T = {:.3} mm has no saddle on its branches either",
+                "the same shell at T = {:.3} mm has none on its branches either",
                 p.profile.thickness * 1e3
             ),
         });

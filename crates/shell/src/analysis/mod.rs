@@ -566,12 +566,14 @@ fn saddle_by_pole_control(
         }
     }
     let Some((k, _)) = best else {
-        return Err(ShellError::NoConvergence {
-            step: pts.len(),
-            target: w_inv,
+        return Err(ShellError::NotFound {
+            what: "the inverted state on the pole-controlled path".into(),
             reason: format!(
-                "the pole force does not change sign on the pole-controlled path to {:.3} mm{}",
+                "the pole force does not change sign on the path to {:.3} mm ({} points, \
+                 target {:.3} mm){}",
                 pts.last().map_or(0.0, |p| p.displacement) * 1e3,
+                pts.len(),
+                w_inv * 1e3,
                 path.stopped
                     .as_ref()
                     .map_or(String::new(), |e| format!(" (it stopped: {e})"))

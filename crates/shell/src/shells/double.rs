@@ -263,13 +263,12 @@ pub fn flatten(
             Err(e) => {
                 dl *= 0.5;
                 if dl < 1e-3 {
-                    return Err(ShellError::NoConvergence {
-                        step: record.steps,
-                        target: next,
+                    return Err(ShellError::Stalled {
+                        what: "flattening the single shell".into(),
                         reason: format!(
-                            "flattening the single shell stalled at {:.1} % of the pole \
-                             height: {e}",
-                            100.0 * lambda
+                            "at {:.1} % of the pole height (step {}): {e}",
+                            100.0 * lambda,
+                            record.steps
                         ),
                     });
                 }
@@ -597,12 +596,10 @@ impl DoubleShell {
             }
         }
         let Some((up, _)) = best else {
-            return Err(ShellError::NoConvergence {
-                step: 0,
-                target: 0.0,
+            return Err(ShellError::NotFound {
+                what: "a stable state of the released double shell".into(),
                 reason: format!(
-                    "no stable state of the released double shell found from bent guesses of \
-                     amplitude {BENT_AMPLITUDES:?} H (last: {})",
+                    "from bent guesses of amplitude {BENT_AMPLITUDES:?} H (last: {})",
                     last_error.map_or("pole not up".to_string(), |e| e.to_string())
                 ),
             });
@@ -700,11 +697,11 @@ impl DoubleShell {
                     .or_else(|_| newton(&pressure, &guess, 0.0, &params))?;
                 // the same state: its pole moves little per step
                 if (next.pole_height(&x) - pole).abs() > 0.1 * h {
-                    return Err(ShellError::NoConvergence {
-                        step: 0,
-                        target: tn,
+                    return Err(ShellError::Stalled {
+                        what: "continuation in the thickness".into(),
                         reason: format!(
-                            "the state jumped (pole {:.3} -> {:.3} mm)",
+                            "at T = {:.4} mm: the state jumped (pole {:.3} -> {:.3} mm)",
+                            tn * 1e3,
                             pole * 1e3,
                             next.pole_height(&x) * 1e3
                         ),
@@ -752,11 +749,10 @@ impl DoubleShell {
                             dt = 0.125 * first;
                         }
                         None => {
-                            return Err(ShellError::NoConvergence {
-                                step: 0,
-                                target: tn,
+                            return Err(ShellError::Stalled {
+                                what: "continuation in the thickness".into(),
                                 reason: format!(
-                                    "continuation in the thickness stalled at T = {:.4} mm \
+                                    "at T = {:.4} mm \
                                      (from {:.4} to {:.4} mm): {e}",
                                     t * 1e3,
                                     start * 1e3,

@@ -244,13 +244,9 @@ fn ramp(
             Err(e) => {
                 dl *= 0.5;
                 if dl < steps.smallest {
-                    return Err(ShellError::NoConvergence {
-                        step: 0,
-                        target: next,
-                        reason: format!(
-                            "{what} stalled at {:.1} % of the way: {e}",
-                            100.0 * lambda
-                        ),
+                    return Err(ShellError::Stalled {
+                        what: what.to_string(),
+                        reason: format!("at {:.1} % of the way: {e}", 100.0 * lambda),
                     });
                 }
             }
