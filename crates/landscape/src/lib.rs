@@ -298,11 +298,16 @@ impl Landscape {
         label: &str,
     ) -> Result<Self, LandscapeError> {
         let mass = match data.metadata.get("mass_kg") {
-            Some(s) => Some(s.parse::<f64>().map_err(|_| LandscapeError::Table {
-                origin: label.to_string(),
-                line: 0,
-                why: format!("metadata 'mass_kg: {s}' is not a number"),
-            })?),
+            Some(s) => match s.parse::<f64>() {
+                Ok(m) if m.is_finite() && m > 0.0 => Some(m),
+                _ => {
+                    return Err(LandscapeError::Table {
+                        origin: label.to_string(),
+                        line: 0,
+                        why: format!("metadata 'mass_kg: {s}' is not a positive number"),
+                    })
+                }
+            },
             None => None,
         };
         let table = Table::new(data, interpolation, label)?;
@@ -331,7 +336,8 @@ impl Landscape {
                     .into(),
             )
         })?;
-        match kind.trim() {
+        let kind = kind.trim();
+        match kind {
             "builtin" => builtin::lookup(rest.trim(), interpolation),
             "file" => {
                 let p = Path::new(rest.trim());

@@ -161,7 +161,17 @@ impl TableData {
         };
         for (k, rec) in rdr.records().enumerate() {
             let line = line_of_record.get(k + 1).copied().unwrap_or(0);
-            let rec = rec.map_err(|e| err(line, format!("malformed row: {e}")))?;
+            // the csv reader counts lines without the comments: say the
+            // problem without its line number
+            let rec = rec.map_err(|e| {
+                let why = match e.kind() {
+                    csv::ErrorKind::UnequalLengths {
+                        expected_len, len, ..
+                    } => format!("malformed row: {len} fields, but the header has {expected_len}"),
+                    _ => format!("malformed row: {e}"),
+                };
+                err(line, why)
+            })?;
             let field = |c: usize, name: &str| -> Result<f64, LandscapeError> {
                 let s = rec
                     .get(c)
@@ -362,6 +372,36 @@ impl Table {
             .map(|&u| energy.deriv12(u).1.abs())
             .fold(0.0, f64::max);
         let kappa = 50.0 * s_max.max(f64::MIN_POSITIVE) / span;
+        // values near the largest f64 overflow in the interpolants: refuse
+        // the table here rather than fail (or run on infinities) later
+        let finite = |c: &[f64]| c.iter().all(|x| x.is_finite());
+        for (name, ok) in [
+            ("u_pole_m", span.is_finite() && span > 0.0),
+            (
+                "U_J",
+                kappa.is_finite()
+                    && (0..n - 1).all(|i| finite(&energy.coefficients(i)))
+                    && [lo, hi]
+                        .iter()
+                        .all(|e| finite(&[e.energy, e.force, e.stiffness])),
+            ),
+            (
+                "dV_m3",
+                (0..n - 1).all(|i| finite(&dv.coefficients(i)))
+                    && [lo, hi].iter().all(|e| finite(&[e.dv, e.dv1, e.dv2])),
+            ),
+        ] {
+            if !ok {
+                return Err(LandscapeError::Table {
+                    origin: origin.to_string(),
+                    line: 0,
+                    why: format!(
+                        "the interpolant of {name} is not finite (values or their differences \
+                         beyond the range of a floating-point number)"
+                    ),
+                });
+            }
+        }
         let packed = (0..n - 1)
             .map(|i| {
                 let [_, c1, c2, c3] = energy.coefficients(i);

@@ -401,6 +401,9 @@ impl ScenarioFile {
         if n == 0 {
             bail!("{}: n = 0: the array needs at least one shell", at("n"));
         }
+        if n > MAX_SHELLS {
+            bail!("{}: n = {n}: at most {MAX_SHELLS} shells", at("n"));
+        }
         let interp = match a.interp.as_deref() {
             None | Some("spline") => Interpolation::Spline,
             Some("linear-force") | Some("linear") => Interpolation::LinearForce,
@@ -578,22 +581,23 @@ impl ScenarioFile {
                 );
             }
             let slot = &mut shells[sh.position - 1];
+            // read whether or not the shell has a landscape of its own
+            let pol = match sh.polarity.as_deref() {
+                None => None,
+                Some("face") => Some(match direction {
+                    Direction::Forward => Polarity::Forward,
+                    Direction::Backward => Polarity::Backward,
+                }),
+                Some(p) => Some(Polarity::parse(p).ok_or_else(|| {
+                    anyhow!(
+                        "{}: '{p}' is not face | forward | backward",
+                        field("polarity")
+                    )
+                })?),
+            };
             if let Some(spec) = &sh.landscape {
                 let l =
                     Landscape::from_spec(spec, base, interp).with_context(|| field("landscape"))?;
-                let pol = match sh.polarity.as_deref() {
-                    None => None,
-                    Some("face") => Some(match direction {
-                        Direction::Forward => Polarity::Forward,
-                        Direction::Backward => Polarity::Backward,
-                    }),
-                    Some(p) => Some(Polarity::parse(p).ok_or_else(|| {
-                        anyhow!(
-                            "{}: '{p}' is not face | forward | backward",
-                            field("polarity")
-                        )
-                    })?),
-                };
                 let l = match pol {
                     Some(p) => l.with_polarity(p).with_context(|| field("polarity"))?,
                     None => l,
@@ -604,13 +608,44 @@ impl ScenarioFile {
                     }
                 }
                 slot.landscape = Arc::new(l);
+            } else if let Some(p) = pol {
+                // the array's landscape, for this shell's polarity
+                let l = slot
+                    .landscape
+                    .with_polarity(p)
+                    .with_context(|| field("polarity"))?;
+                slot.landscape = Arc::new(l);
             }
+            // checked here: a later [[shell]] at the same position would
+            // hide the value from the model's validation
             if let Some(m) = &sh.mass {
                 slot.mass = m.si(&field("mass"), Dimension::Mass)?;
+                if !(slot.mass.is_finite() && slot.mass > 0.0) {
+                    bail!(
+                        "{}: {} kg must be a positive mass",
+                        field("mass"),
+                        slot.mass
+                    );
+                }
             }
             if let Some(b) = &sh.beta {
                 slot.damping = b.si(&field("beta"), Dimension::Damping)?;
+                if !(slot.damping.is_finite() && slot.damping >= 0.0) {
+                    bail!(
+                        "{}: {} kg/s must be a damping >= 0",
+                        field("beta"),
+                        slot.damping
+                    );
+                }
             }
+        }
+        // an array value every [[shell]] replaces is not seen by the
+        // model's validation: check it here
+        if a.mass.is_some() && mass <= 0.0 && shells.iter().all(|s| s.mass != mass) {
+            bail!("{}: {mass} kg must be a positive mass", at("mass"));
+        }
+        if a.beta.is_some() && beta < 0.0 && shells.iter().all(|s| s.damping != beta) {
+            bail!("{}: {beta} kg/s must be a damping >= 0", at("beta"));
         }
         let sc = Scenario {
             shells,
@@ -633,6 +668,10 @@ impl ScenarioFile {
         Ok(sc)
     }
 }
+
+/// Most shells in an array (a larger `n` is refused before any memory for
+/// it is taken).
+pub const MAX_SHELLS: usize = 1_000_000;
 
 /// Plausible shell masses (kg): 0.1 g to 10 kg.
 pub const PLAUSIBLE_MASS: (f64, f64) = (1e-4, 10.0);

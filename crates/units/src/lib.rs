@@ -282,7 +282,13 @@ pub fn parse(text: &str, dim: Dimension) -> Result<f64, UnitError> {
         return Ok(value);
     }
     match UNITS.iter().find(|(s, _, _)| *s == unit) {
-        Some((_, d, f)) if *d == dim => Ok(value * f),
+        // a finite number can still overflow in SI ("1e300 GPa")
+        Some((_, d, f)) if *d == dim => match value * f {
+            si if si.is_finite() => Ok(si),
+            _ => Err(UnitError::NonFinite {
+                text: text.to_string(),
+            }),
+        },
         Some((_, d, _)) => Err(UnitError::WrongDimension {
             unit,
             text: text.to_string(),

@@ -92,7 +92,16 @@ pub fn run(args: ChainArgs) -> Result<()> {
     if args.out.is_some() && sc.solver.dt_out.is_none() {
         sc.solver.dt_out = Some(sc.solver.t_end / 2000.0);
     }
-    let r = chain::simulate(&sc).with_context(|| format!("scenario {}", file.origin))?;
+    let r = chain::simulate(&sc).with_context(|| {
+        // a landscape that fails the integration is named with the scenario
+        let mut labels: Vec<&str> = sc
+            .shells
+            .iter()
+            .map(|s| s.landscape.label.as_str())
+            .collect();
+        labels.dedup();
+        format!("scenario {}, landscape {}", file.origin, labels.join(", "))
+    })?;
 
     if let Some(dir) = &args.out {
         write_out(&r, dir, name)?;

@@ -508,7 +508,14 @@ pub fn parse_range(flag: &str, what: &str, text: &str, dim: Dimension) -> Result
                 if i + 1 == n {
                     b
                 } else {
-                    a + (b - a) * i as f64 / (n - 1) as f64
+                    let v = a + (b - a) * i as f64 / (n - 1) as f64;
+                    // (b - a) i overflows near f64::MAX: scale the fraction
+                    // instead (the same values wherever it does not)
+                    if v.is_finite() {
+                        v
+                    } else {
+                        a + (b - a) * (i as f64 / (n - 1) as f64)
+                    }
                 }
             })
             .collect()

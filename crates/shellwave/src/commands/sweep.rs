@@ -62,6 +62,9 @@ impl SweepRecord for SweepPoint {
     }
 }
 
+/// Most points of a sweep grid (all axes together).
+const MAX_POINTS: usize = 100_000;
+
 const NAMES: &[&str] = &[
     "n",
     "m",
@@ -105,6 +108,16 @@ fn values(spec: &str) -> Result<(String, Vec<String>)> {
             .with_context(|| format!("--set '{spec}': COUNT must be a whole number"))?;
         if !(lo.is_finite() && hi.is_finite()) || count < 1 {
             bail!("--set '{spec}': LO:HI:COUNT needs two numbers and COUNT >= 1");
+        }
+        if count > MAX_POINTS {
+            bail!("--set '{spec}': COUNT {count} is more than {MAX_POINTS} points");
+        }
+        if !unit.trim().is_empty() && !unit_hi.trim().is_empty() && unit.trim() != unit_hi.trim() {
+            bail!(
+                "--set '{spec}': LO and HI are in different units ('{}', '{}'): use one",
+                unit.trim(),
+                unit_hi.trim()
+            );
         }
         let unit = if unit.is_empty() { unit_hi } else { unit };
         (0..count)
@@ -158,6 +171,21 @@ fn apply(o: &mut Overrides, name: &str, v: &str) -> Result<()> {
 pub fn run(args: SweepArgs) -> Result<()> {
     let axes: Vec<(String, Vec<String>)> =
         args.set.iter().map(|s| values(s)).collect::<Result<_>>()?;
+    // refuse a grid too large to hold before building it
+    let size = axes
+        .iter()
+        .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len()))
+        .filter(|&p| p <= MAX_POINTS);
+    if size.is_none() {
+        bail!(
+            "--set: the grid of {} axes ({}) has more than {MAX_POINTS} points",
+            axes.len(),
+            axes.iter()
+                .map(|(n, v)| format!("{n}: {}", v.len()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     // the full grid, as lists of (name, value)
     let mut grid: Vec<Vec<(String, String)>> = vec![Vec::new()];
     for (name, vals) in &axes {
