@@ -316,21 +316,14 @@ mod tests {
     #![allow(clippy::unwrap_used, clippy::expect_used)]
     use super::*;
 
+    /// A curved master segment running toward -r, and a slave point below
+    /// it ([`harmonic::test_pair`]).
     fn pair() -> SurfaceContact {
-        SurfaceContact {
-            nodes: vec![0],
-            weights: vec![1.0],
-            master: vec![[1, 2, 3]],
-            side: 1.0,
-            stiffness: 1e3,
-            reach: 1.0,
-            smoothing: 0.0,
-        }
+        harmonic::test_pair().0
     }
 
-    /// A curved master segment running toward -r, and a slave point below it.
     fn coords() -> [f64; 8] {
-        [0.43, 0.05, 1.0, 0.1, 0.55, 0.2, 0.0, 0.12]
+        harmonic::test_pair().1
     }
 
     #[test]

@@ -1110,7 +1110,12 @@ fn edited_table() -> impl Strategy<Value = String> {
                     }
                     TableEdit::Truncate(f) => {
                         let text = lines.join("\n");
-                        let cut = ((text.len() as f64) * f) as usize;
+                        // back to a char boundary: inserted lines may hold
+                        // multi-byte characters
+                        let mut cut = ((text.len() as f64) * f) as usize;
+                        while !text.is_char_boundary(cut) {
+                            cut -= 1;
+                        }
                         lines = text[..cut].lines().map(String::from).collect();
                     }
                 }

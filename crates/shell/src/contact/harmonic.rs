@@ -266,7 +266,7 @@ pub fn surface_point_harmonic(
 
 /// The test pair of [`second_difference_error`]: a curved master segment
 /// running toward `-r` and a slave point behind it, O(1) coordinates.
-fn test_pair() -> (SurfaceContact, [f64; 8], f64) {
+pub(crate) fn test_pair() -> (SurfaceContact, [f64; 8], f64) {
     let c = SurfaceContact {
         nodes: vec![0],
         weights: vec![1.0],
@@ -394,48 +394,10 @@ mod tests {
     #![allow(clippy::unwrap_used, clippy::expect_used)]
     use super::*;
 
-    fn pair(smoothing: f64) -> SurfaceContact {
-        SurfaceContact {
-            nodes: vec![0],
-            weights: vec![1.0],
-            master: vec![[1, 2, 3]],
-            side: 1.0,
-            stiffness: 1e3,
-            reach: 1.0,
-            smoothing,
-        }
-    }
-
-    /// A curved master segment running toward -r, a slave point below it
-    /// (as in the contact tests).
-    fn coords() -> [f64; 8] {
-        [0.43, 0.05, 1.0, 0.1, 0.55, 0.2, 0.0, 0.12]
-    }
-
-    fn closest_xi(c: &SurfaceContact, k: &[f64; 8]) -> f64 {
-        // the xi of the 2D gap: the closest point by dense sampling, refined
-        let x = [[k[2], k[3]], [k[4], k[5]], [k[6], k[7]]];
-        let _ = c;
-        let mut best = (0.0, f64::MAX);
-        for i in 0..=20_000 {
-            let xi = -1.0 + 2.0 * i as f64 / 20_000.0;
-            let (l, _) = lagrange2(xi);
-            let px = l[0] * x[0][0] + l[1] * x[1][0] + l[2] * x[2][0];
-            let pz = l[0] * x[0][1] + l[1] * x[1][1] + l[2] * x[2][1];
-            let d = (k[0] - px).hypot(k[1] - pz);
-            if d < best.1 {
-                best = (xi, d);
-            }
-        }
-        best.0
-    }
-
     #[test]
     fn the_3d_gap_at_zero_amplitude_is_the_meridional_gap() {
-        let c = pair(0.0);
-        let k = coords();
+        let (c, k, xi) = test_pair();
         let x: [[f64; 2]; 4] = std::array::from_fn(|a| [k[2 * a], k[2 * a + 1]]);
-        let xi = closest_xi(&c, &k);
         let (g, _) = c.gap_gradient(&k);
         for n in [0, 1, 3] {
             for theta in [0.0, 0.7] {
@@ -447,10 +409,8 @@ mod tests {
 
     #[test]
     fn the_3d_gap_gradient_at_theta_zero_is_the_meridional_one() {
-        let c = pair(0.0);
-        let k = coords();
+        let (c, k, xi) = test_pair();
         let x: [[f64; 2]; 4] = std::array::from_fn(|a| [k[2 * a], k[2 * a + 1]]);
-        let xi = closest_xi(&c, &k);
         let (_, dg) = c.gap_gradient(&k);
         let h = 1e-6;
         for n in [1, 2] {
@@ -498,9 +458,8 @@ mod tests {
         // the (a, b) block at n = 0 equals the axisymmetric point Hessian
         // (central differences of the exact 2D gradient), per unit area
         for smoothing in [0.0, 0.2] {
-            let c = pair(smoothing);
-            let k = coords();
-            let xi = closest_xi(&c, &k);
+            let (mut c, k, xi) = test_pair();
+            c.smoothing = smoothing;
             let (_, _, h2) = c.point_terms(&k, 1.0);
             let k0 = surface_point_harmonic(&c, &k, xi, 1.0, 0);
             let norm = h2.iter().flatten().map(|v| v.abs()).fold(0.0_f64, f64::max);
