@@ -632,3 +632,23 @@ fn the_paper_couplings_extra_work_is_warned_about() {
         v["warnings"]
     );
 }
+
+#[test]
+fn negative_fe_values_reach_their_validation_and_are_named() {
+    // a leading '-' is a value, not a flag: each is refused by the FE
+    // array's own check, naming the flag or the quantity
+    for (flag, value, named) in [
+        ("--density", "-1000kg/m3", "--density"),
+        ("--alpha", "-1", "alpha"),
+        ("--rho-inf", "-0.5", "rho_inf"),
+        ("--dt-max", "-1ms", "--dt-max"),
+    ] {
+        let out = shellwave(&[
+            "chain", "--model", "fe", "--n", "2", "--mesh", "16,2", "--t-end", "1ms", flag, value,
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{flag} {value}: {err}");
+        assert!(err.contains(named), "{flag} {value}: {err}");
+        assert!(!err.contains("unexpected argument"), "{err}");
+    }
+}

@@ -26,35 +26,35 @@ pub struct FeArgs {
     #[arg(long)]
     pub kind: Option<String>,
     /// fe: dome height H of each half's inner meridian, e.g. 15mm
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub h: Option<String>,
     /// fe: wall thickness T of each half, e.g. 2mm
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub t: Option<String>,
     /// fe: mesh of each half, N_ALONG,N_THROUGH[,GRADING] (default 32,4)
     #[arg(long)]
     pub mesh: Option<String>,
     /// fe: density, kg/m3 or g/cm3 (default: one whole shell weighs --m)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub density: Option<String>,
     /// fe: mass-proportional damping alpha, 1/s (default beta/m)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha: Option<f64>,
     /// fe: stiffness-proportional damping beta_K, s (default 0)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub beta_k: Option<f64>,
     /// fe: spectral radius rho_inf of the generalized-alpha method, in [0, 1] (default 0.9)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rho_inf: Option<f64>,
     /// fe: longest time step, e.g. 1ms
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt_max: Option<String>,
     /// fe: local error tolerance of the displacements, times the mesh size (default 1e-5)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tol: Option<f64>,
     /// fe: axial distance between neighbouring shells' clamp planes, for
     /// the check that shells do not touch (default: no check)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub spacing: Option<String>,
 }
 
