@@ -102,6 +102,7 @@ pub fn check_conservative(landscape: &Landscape, air: &AirSpring) -> Result<(), 
         label: landscape.label.clone(),
         why,
     };
+    let (mut lo, mut hi) = (s0, s0);
     for i in 0..=n {
         let u = u_a + (u_b - u_a) * i as f64 / n as f64;
         let s = landscape.swept_volume_slope(u);
@@ -110,12 +111,15 @@ pub fn check_conservative(landscape: &Landscape, air: &AirSpring) -> Result<(), 
                 "the swept volume must grow between the stable states, dV'({u:e} m) = {s:e} m^2"
             )));
         }
-        if air.coupling == Coupling::Paper && (s / s0 - 1.0).abs() > 1e-9 {
-            return Err(fail(format!(
-                "the paper coupling F = A dp has a potential only for a linear dV(u), and \
-                 dV' varies from {s0:e} to {s:e} m^2 (use the work coupling)"
-            )));
-        }
+        lo = lo.min(s);
+        hi = hi.max(s);
+    }
+    if air.coupling == Coupling::Paper && (hi / lo - 1.0) > 1e-9 {
+        return Err(fail(format!(
+            "the paper coupling F = A dp has a potential only for a linear dV(u), and \
+             dV' ranges over [{lo:e}, {hi:e}] m^2 between the stable states (use the work \
+             coupling)"
+        )));
     }
     Ok(())
 }
