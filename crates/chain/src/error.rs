@@ -21,12 +21,13 @@ pub enum ChainError {
         /// time, s
         t: f64,
     },
-    /// The integrator failed.
+    /// The integrator failed. Its message is in this one's, so it is not
+    /// also the error's source (a report of the chain would say it twice).
     #[error("integration failed: {0}")]
-    Integrator(#[from] ode::OdeError),
+    Integrator(ode::OdeError),
     /// A landscape could not be oriented (mirrored) for its shell.
     #[error("landscape: {0}")]
-    Landscape(#[from] landscape::LandscapeError),
+    Landscape(landscape::LandscapeError),
 }
 
 pub(crate) fn invalid(name: &str, value: impl ToString, why: &str) -> ChainError {
@@ -34,5 +35,17 @@ pub(crate) fn invalid(name: &str, value: impl ToString, why: &str) -> ChainError
         name: name.to_string(),
         value: value.to_string(),
         why: why.to_string(),
+    }
+}
+
+impl From<ode::OdeError> for ChainError {
+    fn from(e: ode::OdeError) -> Self {
+        ChainError::Integrator(e)
+    }
+}
+
+impl From<landscape::LandscapeError> for ChainError {
+    fn from(e: landscape::LandscapeError) -> Self {
+        ChainError::Landscape(e)
     }
 }

@@ -24,14 +24,14 @@ pub enum LandscapeError {
         why: String,
     },
     /// A quantity inside the spec string has a bad unit or number.
-    #[error("landscape '{spec}', key '{key}': {source}")]
+    #[error("landscape '{spec}', key '{key}': {error}")]
     BadQuantity {
         /// the spec as written
         spec: String,
         /// the key whose value failed
         key: String,
-        /// the unit error
-        source: Box<units::UnitError>,
+        /// the unit error (in the message, so not also the error's source)
+        error: Box<units::UnitError>,
     },
     /// No built-in landscape of that name.
     #[error("unknown built-in landscape '{name}' (known: {known})")]
@@ -42,12 +42,13 @@ pub enum LandscapeError {
         known: String,
     },
     /// The table file could not be opened or read.
-    #[error("cannot read landscape table {path}: {source}")]
+    #[error("cannot read landscape table {path}: {error}")]
     Io {
         /// the file
         path: PathBuf,
-        /// the I/O error
-        source: std::io::Error,
+        /// the I/O error (in the message, so not also the error's source:
+        /// a report of the chain would say it twice)
+        error: std::io::Error,
     },
     /// The CSV is malformed.
     #[error("landscape table {origin}, line {line}: {why}")]

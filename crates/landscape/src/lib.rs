@@ -359,10 +359,10 @@ impl Landscape {
                 let get = |key: &str, dim: Dimension| -> Result<Option<f64>, LandscapeError> {
                     kv.get(key)
                         .map(|v| {
-                            units::parse(v, dim).map_err(|source| LandscapeError::BadQuantity {
+                            units::parse(v, dim).map_err(|error| LandscapeError::BadQuantity {
                                 spec: spec.to_string(),
                                 key: key.to_string(),
-                                source: Box::new(source),
+                                error: Box::new(error),
                             })
                         })
                         .transpose()

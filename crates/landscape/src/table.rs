@@ -96,9 +96,9 @@ impl TableData {
 
     /// Read a table file.
     pub fn from_path(path: &Path) -> Result<Self, LandscapeError> {
-        let text = std::fs::read_to_string(path).map_err(|source| LandscapeError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| LandscapeError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })?;
         Self::from_csv_str(&text, &path.display().to_string())
     }

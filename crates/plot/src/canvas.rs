@@ -480,9 +480,9 @@ pub(crate) fn write_outputs<D: Drawable>(item: &D, stem: &Path) -> Result<Vec<Pa
     ensure_font()?;
     if let Some(parent) = stem.parent() {
         if !parent.as_os_str().is_empty() {
-            std::fs::create_dir_all(parent).map_err(|source| PlotError::Io {
+            std::fs::create_dir_all(parent).map_err(|error| PlotError::Io {
                 path: parent.to_path_buf(),
-                source,
+                error,
             })?;
         }
     }

@@ -61,13 +61,12 @@ pub enum PlotError {
     Font,
 
     /// Creating the output folder failed.
-    #[error("cannot create folder {path}: {source}")]
+    #[error("cannot create folder {path}: {error}")]
     Io {
         /// Folder that could not be created.
         path: PathBuf,
-        /// Underlying I/O error.
-        #[source]
-        source: std::io::Error,
+        /// Underlying I/O error (in the message, so not also the source).
+        error: std::io::Error,
     },
 
     /// The plotters backend failed while drawing or writing a file.

@@ -652,3 +652,34 @@ fn negative_fe_values_reach_their_validation_and_are_named() {
         assert!(!err.contains("unexpected argument"), "{err}");
     }
 }
+
+#[test]
+fn an_error_says_its_reason_once() {
+    // the reason is in each error's message; it must not come back as the
+    // source at the end of the report
+    for (args, reason) in [
+        (
+            vec![
+                "chain",
+                "--landscape",
+                "quartic:ks=10parsec,h=15mm,a=1e-3m2",
+            ],
+            "unknown unit 'parsec'",
+        ),
+        (
+            vec![
+                "chain",
+                "--n",
+                "2",
+                "--landscape",
+                "file:/nonexistent/table.csv",
+            ],
+            "No such file or directory",
+        ),
+    ] {
+        let out = shellwave(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert_eq!(err.matches(reason).count(), 1, "{err}");
+    }
+}

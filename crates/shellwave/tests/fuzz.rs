@@ -1256,6 +1256,12 @@ fn regression_chain_integration_failure_names_the_landscape() {
             "{}",
             r.stderr
         );
+        // the integrator's reason once, not again as the error's source
+        assert!(
+            r.stderr.matches("step size too small").count() <= 1,
+            "{}",
+            r.stderr
+        );
     }
 }
 
