@@ -178,6 +178,9 @@ pub struct Problem<M> {
     chambers: Vec<GasChamber>,
     contacts: Vec<SurfaceContact>,
     plates: Vec<PlateContact>,
+    /// Dead cavity pressure under [`Control::MeanDisplacement`]
+    /// ([`Problem::with_cavity_load`]; 0: none).
+    cavity_load: f64,
 }
 
 /// A closed volume of air bounded by mesh faces, its gauge pressure an
@@ -334,6 +337,7 @@ impl<M: Material> Problem<M> {
             chambers: Vec::new(),
             contacts: Vec::new(),
             plates: Vec::new(),
+            cavity_load: 0.0,
         })
     }
 
@@ -924,6 +928,23 @@ impl<M: Material> Problem<M> {
         self
     }
 
+    /// Under [`Control::MeanDisplacement`], a dead cavity pressure `p` (Pa)
+    /// besides the prescribed displacement: the cavity curve carries the
+    /// follower load `-p dV/du` (residual and tangent as under
+    /// [`Control::Pressure`]), the multiplier stays the force on the node
+    /// set. A shell whose pole is held while the air on its cavity side
+    /// pushes (the tanh-driven shell of an array, issue 20). Ignored under
+    /// the other controls, whose last unknown or target is the pressure.
+    pub fn with_cavity_load(mut self, pressure: f64) -> Self {
+        self.cavity_load = pressure;
+        self
+    }
+
+    /// The dead cavity pressure of [`Self::with_cavity_load`].
+    pub fn cavity_load(&self) -> f64 {
+        self.cavity_load
+    }
+
     /// The same problem under [`Control::Pressure`] (prescribed cavity
     /// pressure, volume free).
     pub fn with_pressure_control(mut self) -> Self {
@@ -1345,7 +1366,14 @@ impl<M: Material> Problem<M> {
         }
         let mut volume = 0.0;
         let volume_control = self.control == Control::Volume;
-        let cavity_load = volume_control || pressure_control;
+        let displacement_control = matches!(self.control, Control::MeanDisplacement { .. });
+        // the cavity's pressure: the unknown, the prescribed one, or the
+        // dead load beside a displacement control
+        let (cavity_load, p_cav) = if displacement_control {
+            (self.cavity_load != 0.0, self.cavity_load)
+        } else {
+            (volume_control || pressure_control, big_p)
+        };
         for seg in self.mesh.curve(&self.cavity_curve) {
             let sv = segment_volume(&self.current(state, seg));
             volume += sv.volume;
@@ -1356,7 +1384,7 @@ impl<M: Material> Problem<M> {
                 std::array::from_fn(|d| self.dof_map[2 * seg[d / 2] + d % 2]);
             for (d1, eq1) in eqs.iter().enumerate() {
                 let Some(i) = eq1 else { continue };
-                g[*i] -= big_p * sv.gradient[d1];
+                g[*i] -= p_cav * sv.gradient[d1];
                 if let Some(k) = k.as_mut() {
                     let coupling = if volume_control {
                         -sv.gradient[d1]
@@ -1367,7 +1395,7 @@ impl<M: Material> Problem<M> {
                     k.push(ip, *i, coupling);
                     for (d2, eq2) in eqs.iter().enumerate() {
                         if let Some(j) = eq2 {
-                            k.push(*i, *j, -big_p * sv.hessian[d1][d2]);
+                            k.push(*i, *j, -p_cav * sv.hessian[d1][d2]);
                         }
                     }
                 }
@@ -1441,6 +1469,18 @@ mod tests {
     /// Checks `K` against central differences of `G`, and `G` against
     /// central differences of `L = E - multiplier (constraint(s) - target)`.
     fn check_derivatives(p: &Problem<NeoHookean>, target: f64, constraint: impl Fn(&State) -> f64) {
+        check_derivatives_of(p, target, |s, ev| {
+            ev.energy - s.cavity_pressure * (constraint(s) - target)
+        });
+    }
+
+    /// The tangent against finite differences of the residual, and the
+    /// residual against finite differences of `lagrangian(state, evaluation)`.
+    fn check_derivatives_of(
+        p: &Problem<NeoHookean>,
+        target: f64,
+        lagrangian: impl Fn(&State, &Evaluation) -> f64,
+    ) {
         let n = p.unknowns();
         let dx: Vec<f64> = (0..n).map(|i| 0.03 * ((i as f64) * 0.77).sin()).collect();
         let s = p.update(&p.reference_state(), &dx, 1.0);
@@ -1469,7 +1509,7 @@ mod tests {
         }
         let lag = |s: &State| {
             let ev = p.evaluate(s, target, false).unwrap();
-            ev.energy - s.cavity_pressure * (constraint(s) - target)
+            lagrangian(s, &ev)
         };
         for j in 0..n {
             let mut e = vec![0.0; n];
@@ -1900,6 +1940,46 @@ mod tests {
         assert!(quarter_sphere()
             .with_mean_displacement_control("nowhere", 1)
             .is_err());
+    }
+
+    #[test]
+    fn a_cavity_load_beside_displacement_control_matches_finite_differences() {
+        let p_load = 0.07;
+        let p = quarter_sphere()
+            .with_mean_displacement_control("axis", 1)
+            .unwrap()
+            .with_cavity_load(p_load);
+        // the tangent against finite differences of the residual
+        check_derivatives_of(&p, 0.05, |s, ev| {
+            ev.energy - p_load * ev.volume - s.cavity_pressure * (p.controlled_value(s) - 0.05)
+        });
+        // the unloaded control has no cavity term: the load changes the
+        // residual by exactly -p dV/du
+        let q = quarter_sphere()
+            .with_mean_displacement_control("axis", 1)
+            .unwrap();
+        let s = q.reference_state();
+        let (a, b) = (
+            p.evaluate(&s, 0.0, false).unwrap().residual,
+            q.evaluate(&s, 0.0, false).unwrap().residual,
+        );
+        assert!(a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6));
+        // an equilibrium under the prescribed pressure is one under the
+        // displacement control at its own displacement with that load, at
+        // zero force on the node set
+        let pc = quarter_sphere().with_pressure_control();
+        let (eq, _, _) = crate::solver::newton(
+            &pc,
+            &pc.reference_state(),
+            p_load,
+            &crate::solver::NewtonParams::default(),
+        )
+        .unwrap();
+        let w = p.controlled_value(&eq);
+        let mut start = eq.clone();
+        start.cavity_pressure = 0.0;
+        let ev = p.evaluate(&start, w, false).unwrap();
+        assert!(p.residual_norm(&ev.residual) < 1e-9, "{}", p.residual_norm(&ev.residual));
     }
 
     #[test]

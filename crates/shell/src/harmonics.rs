@@ -198,7 +198,11 @@ fn tangent_from_points<M: Material>(
     match problem.control() {
         Control::Volume => loads.push((&problem.cavity_curve, state.cavity_pressure)),
         Control::Pressure => loads.push((&problem.cavity_curve, target)),
-        Control::MeanDisplacement { .. } => {}
+        Control::MeanDisplacement { .. } => {
+            if problem.cavity_load() != 0.0 {
+                loads.push((&problem.cavity_curve, problem.cavity_load()));
+            }
+        }
     }
     let mut owned: Vec<(String, f64)> = Vec::new();
     for c in problem.sealed_cavities() {

@@ -49,6 +49,7 @@
 use serde::{Deserialize, Serialize};
 
 pub mod double;
+pub mod driven;
 pub mod harmonic;
 pub mod inverted;
 pub mod tunable;
@@ -212,6 +213,13 @@ pub struct AnalysisParams {
     /// the density making the whole mesh weigh this.
     #[serde(default)]
     pub shell_mass_kg: Option<f64>,
+    /// The deepest deflation of the branches, as the volume expelled from
+    /// the natural state (m^3, positive): where given, it replaces
+    /// [`Self::deflation_factor`]. The pressure-loaded landscape follows
+    /// the inverted branch this far (issue 20 (iv): a table that reaches
+    /// the volumes an inlet pulse inflates the shell to).
+    #[serde(default)]
+    pub deflation_reach_m3: Option<f64>,
     /// Newton settings.
     pub newton: NewtonParams,
 }
@@ -235,6 +243,7 @@ impl Default for AnalysisParams {
             harmonics: default_harmonics(),
             harmonics_along_path: true,
             shell_mass_kg: None,
+            deflation_reach_m3: None,
             newton: NewtonParams::default(),
         }
     }
@@ -672,9 +681,10 @@ pub(crate) fn analyse_case(
     // a step that needs more is better halved
     snap.newton.max_iterations = snap.newton.max_iterations.min(12);
     snap.land_snaps = false;
-    let dv_min = match dv_inverted {
-        Some(dv) => params.deflation_factor * dv,
-        None => -2.0 * params.deflation_factor * v_scale,
+    let dv_min = match (params.deflation_reach_m3, dv_inverted) {
+        (Some(reach), _) => -reach.abs(),
+        (None, Some(dv)) => params.deflation_factor * dv,
+        (None, None) => -2.0 * params.deflation_factor * v_scale,
     };
     let dv_max = params.inflation_factor * v_scale;
     let trace = |start: &State, offset: f64, end: f64, branch: Branch, land: bool| {
@@ -1327,6 +1337,33 @@ pub(crate) fn analyse_case(
         ext.append(&mut landscape);
         ext.extend(beyond_inverted.iter().copied());
         landscape = ext;
+    }
+    // the pressure-loaded landscape's path mass, from the states of its
+    // points (the snap's bridge is the straight line between the states at
+    // its two ends, and its mass theirs)
+    if let (Some(m), false) = (params.shell_mass_kg, landscape.is_empty()) {
+        let mut pool: Vec<(f64, State)> = Vec::new();
+        for (r, st) in path.iter().zip(&path_states).take_while(|(r, _)| r.leg == 0) {
+            pool.push((r.u_pole_m, st.clone()));
+        }
+        for i in 1..n_plus.len() {
+            pool.push((n_plus.path.points[i].monitor, n_plus.path.states[i].clone()));
+        }
+        if let Some(im) = &i_minus {
+            for i in 0..im.len() {
+                pool.push((im.path.points[i].monitor, im.path.states[i].clone()));
+            }
+            if let (Some(inv), Some(first)) = (&inverted_state, im.path.states.first()) {
+                pool.push((inv.u_pole_m, first.clone()));
+            }
+        }
+        match path_mass(problem, &mut landscape, &pool, m, h) {
+            Ok(found) => notes.push(format!(
+                "path mass of the pressure-loaded landscape at {found} of {} points",
+                landscape.len()
+            )),
+            Err(e) => notes.push(format!("path mass of the loaded landscape not computed: {e}")),
+        }
     }
     // the minimum energy path continues from the states its halves end at
     // (where the descent settles: the stationary minima, or, when those

@@ -124,6 +124,13 @@ pub struct ShellArgs {
     /// metadata (`# mass_kg`), e.g. 30g
     #[arg(long, allow_hyphen_values = true)]
     pub mass: Option<String>,
+    /// the deepest deflation the branches and the pressure-loaded
+    /// landscape (`landscape_loaded.csv`) reach, as the volume expelled
+    /// from the natural state, e.g. 80ml (default: 1.25 times the inverted
+    /// state's); far enough for an inlet pulse that inflates the shell past
+    /// its inverted state
+    #[arg(long, allow_hyphen_values = true)]
+    pub reach: Option<String>,
     /// output folder
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -354,6 +361,17 @@ fn landscape_meta(
         meta.push(("mass_kg".into(), format!("{m}")));
     }
     meta
+}
+
+fn reach(args: &ShellArgs) -> Result<Option<f64>> {
+    let Some(text) = &args.reach else {
+        return Ok(None);
+    };
+    let v = volume(text, "reach")?;
+    if v <= 0.0 {
+        bail!("--reach = {text} must be a positive volume");
+    }
+    Ok(Some(v))
 }
 
 fn mass(args: &ShellArgs) -> Result<Option<f64>> {
@@ -856,6 +874,7 @@ fn run_single(args: &ShellArgs) -> Result<()> {
             classify_path: !args.no_classify,
             harmonics: args.harmonics,
             shell_mass_kg: mass(args)?,
+            deflation_reach_m3: reach(args)?,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -1280,6 +1299,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
             classify_path: !args.no_classify,
             harmonics: args.harmonics,
             shell_mass_kg: mass(args)?,
+            deflation_reach_m3: reach(args)?,
             ..AnalysisParams::default()
         },
         &streamer,
@@ -1381,6 +1401,7 @@ fn run_tunable(args: &ShellArgs) -> Result<()> {
             classify_path: !args.no_classify,
             harmonics: args.harmonics,
             shell_mass_kg: mass(args)?,
+            deflation_reach_m3: reach(args)?,
             ..AnalysisParams::default()
         },
         &streamer,
