@@ -12,6 +12,15 @@
 //! continuum comparison. The minimum energy path, not the study's
 //! pressure-loaded path, because it is continuous and monotone over the
 //! whole travel with its maximum at the true saddle (spec 3.3).
+//! `paper-double-loaded` is the same shell's pressure-loaded path
+//! (`landscape_loaded.csv` of `shellwave shell --reach 80ml`): the
+//! equilibria under a cavity pressure, i.e. the volume-controlled
+//! branches, the snap at the natural branch's volume limit bridged by a
+//! straight line, continued past the inverted state to the branch's end at
+//! its pressure maximum (45.8 ml, 24.2 kPa: the largest suction the
+//! axisymmetric shell holds; beyond, no equilibrium: it balloons). Every
+//! shell of an array that only the air loads follows this path; with the
+//! work coupling it is the reduced model of issue 20 (docs/model.md).
 //! `tunable-charged` is the FE tunable shell (`shellwave shell --kind
 //! tunable --prefill2 20ml`): the array's double shell in the stiffer
 //! rubber between two caps, 20 ml of water in cavity 2; its minima differ
@@ -45,6 +54,10 @@ pub const FE_TABLES: &[(&str, &str)] = &[
         include_str!("../../../data/landscapes/double-h15-t4.csv"),
     ),
     (
+        "paper-double-loaded",
+        include_str!("../../../data/landscapes/double-h15-t4-loaded.csv"),
+    ),
+    (
         "double-h12.5-t3",
         include_str!("../../../data/landscapes/double-h12.5-t3.csv"),
     ),
@@ -63,6 +76,10 @@ pub const NAMES: &[(&str, &str)] = &[
     (
         "paper-double",
         "FE double shell of the study's array (R=25.4, H=15, T=2 mm per half, S=20 mm, mu=83 kPa, m=30 g): minimum energy path",
+    ),
+    (
+        "paper-double-loaded",
+        "FE double shell of the study's array: pressure-loaded (volume-controlled) path, snap bridged, continued along the inverted branch to its pressure maximum (45.8 ml, 24.2 kPa); path mass",
     ),
     (
         "double-h12.5-t3",

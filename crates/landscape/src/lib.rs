@@ -16,11 +16,13 @@
 
 pub mod analytic;
 pub mod builtin;
+pub mod drive;
 mod error;
 pub mod spline;
 pub mod table;
 
 pub use analytic::{Biased, Polarity, Quartic};
+pub use drive::{DriveTable, DriveVolume};
 pub use error::LandscapeError;
 pub use table::{Interpolation, Table, TableData};
 

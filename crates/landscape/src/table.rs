@@ -253,7 +253,7 @@ impl TableData {
 /// Monotone piecewise cubic Hermite coefficients `[c0, c1, c2, c3]` in
 /// `u - x_i` per interval (Fritsch and Carlson 1980; the three-point end
 /// slopes of Moler's `pchip`).
-fn pchip(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
+pub(crate) fn pchip(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
     let n = x.len();
     let h: Vec<f64> = (0..n - 1).map(|i| x[i + 1] - x[i]).collect();
     let delta: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / h[i]).collect();

@@ -131,6 +131,12 @@ pub struct ShellArgs {
     /// its inverted state
     #[arg(long, allow_hyphen_values = true)]
     pub reach: Option<String>,
+    /// double shells: also sample the shell of a tanh drive, its pole cap
+    /// (r <= T of the bond surface) held from the up to the down state
+    /// while a cavity pressure of 0 to 20 kPa pushes back, and write
+    /// `drive.csv` (the chain's `--drive-table`; needs --out)
+    #[arg(long)]
+    pub drive_table: bool,
     /// output folder
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -1305,6 +1311,9 @@ fn run_double(args: &ShellArgs) -> Result<()> {
         &streamer,
     )
     .with_context(|| format!("the double-shell analysis failed{}", streamer.kept()))?;
+    if args.drive_table {
+        write_drive_table(args, &mut shell)?;
+    }
     let wall_s = t0.elapsed().as_secs_f64();
     let extra = DoubleSummary {
         total_thickness_m: 2.0 * profile.thickness,
@@ -1335,6 +1344,74 @@ fn run_double(args: &ShellArgs) -> Result<()> {
             tunable: None,
         },
     )
+}
+
+/// Cavity pressures of `--drive-table` (Pa): the tanh drive's tube
+/// reaches about 7 kPa on the array's shell.
+const DRIVE_PRESSURES: [f64; 10] = [
+    0.0, 1e3, 2.5e3, 5e3, 7.5e3, 10e3, 12.5e3, 15e3, 20e3, 25e3,
+];
+
+/// `--drive-table`: the driven shell sampled ([`shell::analysis::driven`])
+/// and written to `drive.csv` in `--out`.
+fn write_drive_table(args: &ShellArgs, shell: &mut DoubleShell) -> Result<()> {
+    use shell::analysis::driven::sample_driven_shell;
+    use shell::shells::double::double_names;
+    let Some(dir) = &args.out else {
+        bail!("--drive-table writes drive.csv: give --out");
+    };
+    let newton = shell::solver::NewtonParams::default();
+    let (up, down, _) = shell
+        .stable_states(&newton)
+        .context("the driven shell: no stable states")?;
+    if !args.json {
+        eprintln!(
+            "driven shell: pole cap held from the up to the down state under {} cavity pressures",
+            DRIVE_PRESSURES.len()
+        );
+    }
+    let clock = Instant::now();
+    let table = sample_driven_shell(
+        &shell.problem,
+        &up,
+        &down,
+        (double_names::BOND_CURVE, shell.params.profile.thickness),
+        &DRIVE_PRESSURES,
+        100,
+        &newton,
+    )
+    .context("the driven shell's table")?;
+    let line = std::iter::once("shellwave".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let meta = vec![
+        (
+            "source".to_string(),
+            "shellwave FE, the shell of a kinematic drive: pole cap (r <= T of the bond surface) held, dead cavity pressure".to_string(),
+        ),
+        ("command".to_string(), line),
+        (
+            "convention".to_string(),
+            "s_m = pole travel from the up state toward the down state; p_Pa = gauge pressure of the air the shell compresses (its cavity side); dV_m3 = volume expelled into it; U_J = strain energy; F_N = force on the cap; snapped = reached by a snap at fixed pole".to_string(),
+        ),
+    ];
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = dir.join("drive.csv");
+    std::fs::write(&path, table.csv(&meta))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    if !args.json {
+        let snaps = table.points.iter().filter(|p| p.snapped).count();
+        eprintln!(
+            "wrote {} ({} equilibria, {} snaps at fixed pole, {} Newton iterations, {:.1} s)",
+            path.display(),
+            table.points.len(),
+            snaps,
+            table.newton_iterations,
+            clock.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
 }
 
 fn run_tunable(args: &ShellArgs) -> Result<()> {

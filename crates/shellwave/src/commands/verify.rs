@@ -40,7 +40,7 @@ pub const BUILTIN_TOLERANCE: f64 = 1e-6;
 /// Regenerates the FE built-in `name` (CSV text `stored`) by running the
 /// `# command:` recorded in it (this executable, `--out` replaced by a
 /// scratch folder) and compares the two tables.
-fn regenerate_builtin(name: &str, stored: &str) -> Result<(f64, f64, String)> {
+fn regenerate_builtin(name: &str, stored: &str) -> Result<(f64, f64, String, Option<f64>)> {
     use landscape::{Interpolation, Landscape, TableData};
     let data = TableData::from_csv_str(stored, name)?;
     let command = data
@@ -78,7 +78,30 @@ fn regenerate_builtin(name: &str, stored: &str) -> Result<(f64, f64, String)> {
     if !status.success() {
         bail!("'shellwave {}' failed ({status})", words.join(" "));
     }
-    let fresh = TableData::from_path(&scratch.join("landscape.csv"))?;
+    // the pressure-loaded path is written beside the minimum energy path
+    let file = if data
+        .metadata
+        .get("source")
+        .is_some_and(|s| s.contains("pressure-loaded"))
+    {
+        "landscape_loaded.csv"
+    } else {
+        "landscape.csv"
+    };
+    let fresh = TableData::from_path(&scratch.join(file))?;
+    // a drive table the same command wrote, against the built-in one that
+    // records this command
+    let drive = match landscape::drive::BUILTINS.iter().find(|(_, text)| {
+        text.lines()
+            .find_map(|l| l.strip_prefix("# command:"))
+            .is_some_and(|c| c.trim() == command.trim())
+    }) {
+        Some((_, text)) if scratch.join("drive.csv").exists() => {
+            let fresh = std::fs::read_to_string(scratch.join("drive.csv"))?;
+            Some(drive_difference(text, &fresh)?)
+        }
+        _ => None,
+    };
     let _ = std::fs::remove_dir_all(&scratch);
     let a = Landscape::from_table(data, Interpolation::Spline, name)?;
     let b = Landscape::from_table(fresh, Interpolation::Spline, name)?;
@@ -101,7 +124,28 @@ fn regenerate_builtin(name: &str, stored: &str) -> Result<(f64, f64, String)> {
         du / barrier,
         dv / v_range.max(f64::MIN_POSITIVE),
         format!("shellwave {}", words.join(" ")),
+        drive,
     ))
+}
+
+/// Largest `|X_stored - X_fresh|` over the stored drive table's grid,
+/// relative to the largest `|X|`.
+fn drive_difference(stored: &str, fresh: &str) -> Result<f64> {
+    use landscape::DriveTable;
+    let a = DriveTable::from_csv_str(stored, "stored drive table")?;
+    let b = DriveTable::from_csv_str(fresh, "regenerated drive table")?;
+    let (p0, p1) = a.pressure_range();
+    let (mut dx, mut range) = (0.0_f64, 0.0_f64);
+    for i in 0..=200 {
+        let s = a.travel() * i as f64 / 200.0;
+        for k in 0..=20 {
+            let p = p0 + (p1 - p0) * k as f64 / 20.0;
+            let (x, y) = (a.swept(s, p).swept, b.swept(s, p).swept);
+            dx = dx.max((x - y).abs());
+            range = range.max(x.abs());
+        }
+    }
+    Ok(dx / range.max(f64::MIN_POSITIVE))
 }
 
 /// The cases of `--builtins`, computed in parallel.
@@ -131,10 +175,20 @@ fn builtin_cases() -> Vec<VerificationCase> {
             };
             let short = name.split(' ').next().unwrap_or(name);
             match regenerate_builtin(short, text) {
-                Ok((u, v, cmd)) => vec![
-                    case("max |dU| / U_b (regenerated)", u, cmd.clone()),
-                    case("max |d dV| / max |dV| (regenerated)", v, cmd),
-                ],
+                Ok((u, v, cmd, drive)) => {
+                    let mut cases = vec![
+                        case("max |dU| / U_b (regenerated)", u, cmd.clone()),
+                        case("max |d dV| / max |dV| (regenerated)", v, cmd.clone()),
+                    ];
+                    if let Some(x) = drive {
+                        cases.push(case(
+                            "drive table: max |d X| / max |X| (regenerated)",
+                            x,
+                            cmd,
+                        ));
+                    }
+                    cases
+                }
                 Err(e) => vec![case("regeneration", f64::NAN, format!("{e:#}"))],
             }
         })
