@@ -11,7 +11,9 @@
 //! last three are quadratures (excluded from error control):
 //! * `D' = sum beta v^2` — dissipated energy,
 //! * `W'` — power of the drive: `dp_in dV'(u) v` through the driven tube,
-//!   or `dp dV'(u_p) u_p'` of the prescribed shell on its enclosed neighbour,
+//!   or `dp dV'(u_p) u_p'` of the prescribed shell on its enclosed neighbour
+//!   (with a drive table, `dp dX/dt` of its swept volume `X(s, p)`, solved
+//!   implicitly with the tube's pressure at every evaluation),
 //! * `N' = sum v_s (c_s - dV_s'(u_s)) (dp_s - dp_{s+1})` — work of the paper
 //!   coupling beyond the potential (0 for the work coupling).
 //!
@@ -21,7 +23,7 @@
 use crate::gas;
 use crate::layout::{Layout, TubeKind};
 use crate::params::{Coupling, Direction, Excitation, MassModel, Scenario};
-use landscape::{ForceVolume, Landscape, Law};
+use landscape::{DriveTable, ForceVolume, Landscape, Law};
 use std::sync::Arc;
 
 /// Number of quadrature components appended to the state.
@@ -66,6 +68,8 @@ pub struct Model {
     pub excitation: Excitation,
     /// constant or path-consistent mass
     pub mass_model: MassModel,
+    /// the driven shell's `X(s, p)` ([`Scenario::drive_table`])
+    pub drive_table: Option<Arc<DriveTable>>,
 }
 
 /// Shells sharing one landscape instance.
@@ -118,6 +122,14 @@ pub struct Scratch {
     pub mass: Vec<f64>,
     /// M'(u_s) (path mass; 0 otherwise)
     pub mass_slope: Vec<f64>,
+    /// d(dV_p)/dt of the prescribed shell (its power on the tube it
+    /// compresses is that tube's pressure times this)
+    pub prescribed_rate: f64,
+    /// with a drive table: the driven shell's swept volume X at the last
+    /// evaluation (the next solve's start) and the pressure it saw
+    pub drive_x: f64,
+    /// the compressed tube's pressure at the last drive-table solve, Pa
+    pub drive_p: f64,
 }
 
 impl Scratch {
@@ -133,6 +145,9 @@ impl Scratch {
             volume: vec![0.0; n + 1],
             mass: vec![0.0; n],
             mass_slope: vec![0.0; n],
+            prescribed_rate: 0.0,
+            drive_x: 0.0,
+            drive_p: 0.0,
         }
     }
 }
@@ -196,6 +211,7 @@ impl Model {
             direction: sc.direction,
             excitation: sc.excitation,
             mass_model: sc.mass_model,
+            drive_table: sc.drive_table.clone(),
         }
     }
 
@@ -216,6 +232,8 @@ impl Model {
             Excitation::Tanh { f, t0 } => {
                 let l = &self.landscapes[s];
                 let (ua, _) = l.stable_states();
+                // the landscape's travel (a drive table's pole travel is
+                // mapped onto it, [`Model::drive_travel`])
                 let h = l.half_travel();
                 let th = (f * (t - t0)).tanh();
                 let dth = f * (1.0 - th * th);
@@ -225,6 +243,87 @@ impl Model {
                 }
             }
             _ => (self.u0[s], 0.0),
+        }
+    }
+
+    /// With a drive table: the driven shell's pole travel `s` (the table's
+    /// coordinate) and its rate at the prescribed shell's `(u, v)`; the
+    /// landscape's travel `u_b - u_a` maps linearly onto the table's.
+    #[inline]
+    pub fn drive_travel(&self, table: &DriveTable, p: usize, u: f64, v: f64) -> (f64, f64) {
+        let (ua, ub) = self.landscapes[p].stable_states();
+        let scale = table.travel() / (ub - ua);
+        match self.direction {
+            Direction::Forward => ((u - ua) * scale, v * scale),
+            Direction::Backward => ((ub - u) * scale, -v * scale),
+        }
+    }
+
+    /// The driven shell's swept volume with a drive table (after the
+    /// shells' part of [`Model::evaluate`], before the tube pressures):
+    /// `X = X(s, p(V))` with `V = c - X` the volume of the tube it
+    /// compresses, solved by Newton from the last evaluation's `X`. Sets
+    /// `dv[p]` and [`Scratch::prescribed_rate`].
+    #[inline]
+    fn solve_drive(&self, table: &DriveTable, p: usize, sc: &mut Scratch) {
+        let n = self.layout.n;
+        let (s, s_dot) = self.drive_travel(table, p, sc.u[p], sc.v[p]);
+        // the compressed tube, the rest of its volume and that rest's rate
+        let (tube, rest, rest_rate) = match self.direction {
+            Direction::Forward => {
+                let (d, r) = if p + 1 < n {
+                    (sc.dv[p + 1], sc.dv_slope[p + 1] * sc.v[p + 1])
+                } else {
+                    (0.0, 0.0)
+                };
+                (p + 1, self.v0 + d, r)
+            }
+            Direction::Backward => {
+                let (d, r) = if p >= 1 {
+                    (sc.dv[p - 1], sc.dv_slope[p - 1] * sc.v[p - 1])
+                } else {
+                    (0.0, 0.0)
+                };
+                (p, self.v0 - d, -r)
+            }
+        };
+        let enclosed = self.layout.tubes[tube] == TubeKind::Enclosed;
+        let (p_atm, v0) = (self.p_atm, self.v0);
+        let mut x = sc.drive_x;
+        let mut dp = 0.0;
+        let mut slope = 0.0;
+        let mut vol = table.swept(s, 0.0);
+        for _ in 0..50 {
+            let v = rest - x;
+            if enclosed && v > 0.0 {
+                dp = gas::gauge_pressure(p_atm, v0, v);
+                slope = -p_atm * v0 / (v * v);
+            } else {
+                dp = 0.0;
+                slope = 0.0;
+            }
+            vol = table.swept(s, dp);
+            // F(x) = x - X(s, p(rest - x)), F' = 1 + X_p p'(V)
+            let step = (x - vol.swept) / (1.0 + vol.d_pressure * slope);
+            x -= step;
+            if step.abs() <= 1e-15 * (1e-6 + x.abs()) {
+                break;
+            }
+        }
+        sc.drive_x = x;
+        sc.drive_p = dp;
+        // dX/dt = (X_s s' + X_p p' rest') / (1 + X_p p')
+        let x_dot = (vol.d_travel * s_dot + vol.d_pressure * slope * rest_rate)
+            / (1.0 + vol.d_pressure * slope);
+        match self.direction {
+            Direction::Forward => {
+                sc.dv[p] = x;
+                sc.prescribed_rate = x_dot;
+            }
+            Direction::Backward => {
+                sc.dv[p] = -x;
+                sc.prescribed_rate = -x_dot;
+            }
         }
     }
 
@@ -276,6 +375,12 @@ impl Model {
                         sc.mass_slope[s] = dm;
                     }
                 }
+            }
+        }
+        if let Some(p) = self.layout.prescribed {
+            match &self.drive_table {
+                Some(table) => self.solve_drive(table, p, sc),
+                None => sc.prescribed_rate = sc.dv_slope[p] * sc.v[p],
             }
         }
         self.tube_pressures(dp_in, sc)
@@ -407,11 +512,11 @@ impl Model {
                     Direction::Forward
                         if p < n && self.layout.tubes[p + 1] == TubeKind::Enclosed =>
                     {
-                        sc.dp[p + 1] * sc.dv_slope[p] * sc.v[p]
+                        sc.dp[p + 1] * sc.prescribed_rate
                     }
                     // tube p = V0 + dV(u_p) - dV(u_{p-1}): dE/dt = -dp dV' u_p'
                     Direction::Backward if self.layout.tubes[p] == TubeKind::Enclosed => {
-                        -sc.dp[p] * sc.dv_slope[p] * sc.v[p]
+                        -sc.dp[p] * sc.prescribed_rate
                     }
                     _ => 0.0,
                 }

@@ -192,6 +192,12 @@ pub struct Scenario {
     pub orientation: Orientation,
     /// constant or path-consistent mass
     pub mass_model: MassModel,
+    /// The kinematically driven shell's second degree of freedom: its
+    /// swept volume `X(s, p)` at pole travel `s` under the pressure `p` of
+    /// the tube it compresses ([`landscape::DriveTable`], sampled from FE).
+    /// `None`: the driven shell sweeps its landscape's `dV(u)` (the 1-DOF
+    /// shell). Only with the tanh drive.
+    pub drive_table: Option<Arc<landscape::DriveTable>>,
 }
 
 /// How a landscape whose two minima are equal but whose barrier is off

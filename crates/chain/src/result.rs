@@ -140,6 +140,8 @@ pub struct ChainResult {
     pub coupling: Coupling,
     /// constant or path-consistent mass
     pub mass_model: crate::params::MassModel,
+    /// the driven shell's drive table (its label), if any
+    pub drive_table: Option<String>,
     /// drive
     pub excitation: Excitation,
     /// landscapes used (labels)

@@ -42,6 +42,13 @@ pub fn validate(sc: &Scenario) -> Result<(), ChainError> {
             "a prescribed-displacement drive needs at least 2 shells (the first is driven)",
         ));
     }
+    if sc.drive_table.is_some() && !matches!(sc.excitation, Excitation::Tanh { .. }) {
+        return Err(invalid(
+            "drive_table",
+            "given",
+            "a drive table describes the shell of the tanh drive: it needs excite = tanh",
+        ));
+    }
     for (i, s) in sc.shells.iter().enumerate() {
         check_positive(&format!("m (shell {})", i + 1), s.mass)?;
         if !(s.damping.is_finite() && s.damping >= 0.0) {
@@ -582,6 +589,7 @@ fn finish(
         direction: sc.direction,
         coupling: sc.coupling,
         mass_model: sc.mass_model,
+        drive_table: sc.drive_table.as_ref().map(|t| t.label.clone()),
         excitation: sc.excitation,
         landscape_of_shell: model
             .landscapes

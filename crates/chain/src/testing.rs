@@ -48,5 +48,6 @@ pub fn published(n: usize, landscape: Arc<Landscape>, direction: Direction) -> S
         initial: None,
         orientation: Default::default(),
         mass_model: Default::default(),
+        drive_table: None,
     }
 }

@@ -29,9 +29,12 @@
 //!
 //! # Interpolation, and outside the grid
 //! Monotone piecewise cubics (PCHIP, as the mass of [`crate::table`]) in
-//! `s` along every pressure, then across the pressures at the query's
-//! travel: `X` is C1 and does not overshoot where the held shell snaps
-//! (the volume jumps by 12 ml within one travel step at `p = 0`).
+//! `s` along every pressure, so that `X` does not overshoot where the held
+//! shell snaps (the volume jumps by 12 ml within one travel step at
+//! `p = 0`); then a cubic Hermite across the pressures at the query's
+//! travel, with three-point slopes: linear in the rows' values, so the
+//! derivative in `s` is exact (the chain's energy ledger integrates
+//! `p dX/dt`). `X` is C1.
 //! Travels outside `[0, s_max]` are clamped (the drive never leaves them).
 //! Beyond the pressure range `X` continues linearly with its slope at the
 //! end: an extrapolation the chain reports (`max_outside_drive_pa`).
@@ -90,11 +93,7 @@ impl DriveTable {
                 let (_, text) = BUILTINS.iter().find(|b| b.0 == name).ok_or_else(|| {
                     LandscapeError::UnknownBuiltin {
                         name: name.to_string(),
-                        known: BUILTINS
-                            .iter()
-                            .map(|b| b.0)
-                            .collect::<Vec<_>>()
-                            .join(", "),
+                        known: BUILTINS.iter().map(|b| b.0).collect::<Vec<_>>().join(", "),
                     }
                 })?;
                 Self::from_csv_str(text, &format!("builtin:{name}"))
@@ -201,7 +200,10 @@ impl DriveTable {
             ));
         }
         if pressures.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(err(0, "the pressures must increase from block to block".into()));
+            return Err(err(
+                0,
+                "the pressures must increase from block to block".into(),
+            ));
         }
         let travels: Vec<f64> = groups[0].iter().map(|r| r.1).collect();
         if travels.len() < crate::table::MIN_POINTS {
@@ -294,54 +296,35 @@ impl DriveTable {
     }
 }
 
-/// The PCHIP through `(x_j, y_j)` at `at`, value and slope; linear with
-/// the end slope beyond the ends.
+/// The cubic Hermite interpolant through `(x_j, y_j)` at `at`, value and
+/// slope, with three-point slopes (centred at interior nodes, one-sided at
+/// the ends); linear with the end slope beyond the ends. It is linear in
+/// the `y_j`, so interpolating the rows' `dX/ds` gives the exact `s`
+/// derivative of the interpolated `X`, which the chain's energy ledger
+/// needs (a limited PCHIP across the pressures would not commute with it).
 fn hermite_across(x: &[f64], y: &[f64], at: f64) -> (f64, f64) {
     let n = x.len();
-    let coeffs = |i: usize| -> [f64; 4] {
-        // slopes at i and i + 1 as pchip's, from the local secants
-        let h = |j: usize| x[j + 1] - x[j];
-        let d = |j: usize| (y[j + 1] - y[j]) / h(j);
-        let slope = |j: usize| -> f64 {
-            if n == 2 {
-                return d(0);
-            }
-            if j == 0 || j == n - 1 {
-                let (h0, h1, d0, d1) = if j == 0 {
-                    (h(0), h(1), d(0), d(1))
-                } else {
-                    (h(n - 2), h(n - 3), d(n - 2), d(n - 3))
-                };
-                let s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-                return if s * d0 <= 0.0 {
-                    0.0
-                } else if d0 * d1 <= 0.0 && s.abs() > 3.0 * d0.abs() {
-                    3.0 * d0
-                } else {
-                    s
-                };
-            }
-            let (a, b) = (d(j - 1), d(j));
-            if a * b > 0.0 {
-                let (w1, w2) = (2.0 * h(j) + h(j - 1), h(j) + 2.0 * h(j - 1));
-                (w1 + w2) / (w1 / a + w2 / b)
-            } else {
-                0.0
-            }
-        };
-        let (di, dj, hi, del) = (slope(i), slope(i + 1), h(i), d(i));
-        [
-            y[i],
-            di,
-            (3.0 * del - 2.0 * di - dj) / hi,
-            (di + dj - 2.0 * del) / (hi * hi),
-        ]
+    let h = |j: usize| x[j + 1] - x[j];
+    let d = |j: usize| (y[j + 1] - y[j]) / h(j);
+    let slope = |j: usize| -> f64 {
+        if n == 2 {
+            d(0)
+        } else if j == 0 {
+            ((2.0 * h(0) + h(1)) * d(0) - h(0) * d(1)) / (h(0) + h(1))
+        } else if j == n - 1 {
+            let (h0, h1) = (h(n - 2), h(n - 3));
+            ((2.0 * h0 + h1) * d(n - 2) - h0 * d(n - 3)) / (h0 + h1)
+        } else {
+            (h(j - 1) * d(j) + h(j) * d(j - 1)) / (h(j - 1) + h(j))
+        }
     };
     let eval = |i: usize, t: f64| {
-        let [c0, c1, c2, c3] = coeffs(i);
+        let (di, dj, hi, del) = (slope(i), slope(i + 1), h(i), d(i));
+        let c2 = (3.0 * del - 2.0 * di - dj) / hi;
+        let c3 = (di + dj - 2.0 * del) / (hi * hi);
         (
-            c0 + t * (c1 + t * (c2 + t * c3)),
-            c1 + t * (2.0 * c2 + 3.0 * t * c3),
+            y[i] + t * (di + t * (c2 + t * c3)),
+            di + t * (2.0 * c2 + 3.0 * t * c3),
         )
     };
     if at <= x[0] {
@@ -352,7 +335,10 @@ fn hermite_across(x: &[f64], y: &[f64], at: f64) -> (f64, f64) {
         let (v, sl) = eval(n - 2, x[n - 1] - x[n - 2]);
         return (v + sl * (at - x[n - 1]), sl);
     }
-    let i = x.partition_point(|&xi| xi <= at).saturating_sub(1).min(n - 2);
+    let i = x
+        .partition_point(|&xi| xi <= at)
+        .saturating_sub(1)
+        .min(n - 2);
     eval(i, at - x[i])
 }
 
@@ -380,12 +366,25 @@ mod tests {
         assert_eq!(t.pressure_range(), (0.0, 5000.0));
         for &(s, p) in &[(0.0071, 1300.0), (0.0213, 3900.0), (0.015, 2500.0)] {
             let x = t.swept(s, p);
-            assert!((x.swept - f(s, p)).abs() < 2e-3 * f(s, p), "{} {}", x.swept, f(s, p));
+            assert!(
+                (x.swept - f(s, p)).abs() < 2e-3 * f(s, p),
+                "{} {}",
+                x.swept,
+                f(s, p)
+            );
             let h = 1e-7;
             let fd_s = (t.swept(s + h, p).swept - t.swept(s - h, p).swept) / (2.0 * h);
             let fd_p = (t.swept(s, p + 1.0).swept - t.swept(s, p - 1.0).swept) / 2.0;
-            assert!((x.d_travel - fd_s).abs() < 1e-6 * fd_s.abs(), "{} {fd_s}", x.d_travel);
-            assert!((x.d_pressure - fd_p).abs() < 1e-6 * fd_p.abs(), "{} {fd_p}", x.d_pressure);
+            assert!(
+                (x.d_travel - fd_s).abs() < 1e-6 * fd_s.abs(),
+                "{} {fd_s}",
+                x.d_travel
+            );
+            assert!(
+                (x.d_pressure - fd_p).abs() < 1e-6 * fd_p.abs(),
+                "{} {fd_p}",
+                x.d_pressure
+            );
         }
         // nodes are reproduced exactly
         let x = t.swept(0.015, 2000.0);
@@ -401,13 +400,22 @@ mod tests {
     #[test]
     fn a_jump_in_the_volume_does_not_overshoot() {
         // a snap at s = 0.02: the volume jumps between two travel nodes
-        let f = |s: f64, _p: f64| if s < 0.02 { 1e-6 * s } else { 1.6e-5 + 1e-6 * s };
+        let f = |s: f64, _p: f64| {
+            if s < 0.02 {
+                1e-6 * s
+            } else {
+                1.6e-5 + 1e-6 * s
+            }
+        };
         let t = DriveTable::from_csv_str(&grid(f), "test").unwrap();
         let (lo, hi) = (f(0.0195, 0.0), f(0.0210, 0.0));
         for i in 0..=100 {
             let s = 0.0195 + 0.0015 * i as f64 / 100.0;
             let x = t.swept(s, 1234.0).swept;
-            assert!(x >= lo - 1e-15 && x <= hi + 1e-15, "{x} outside [{lo}, {hi}]");
+            assert!(
+                x >= lo - 1e-15 && x <= hi + 1e-15,
+                "{x} outside [{lo}, {hi}]"
+            );
         }
     }
 
@@ -417,15 +425,22 @@ mod tests {
         let e = DriveTable::from_csv_str(one, "x").unwrap_err().to_string();
         assert!(e.contains("1 pressures"), "{e}");
         let missing = "s_m,dV_m3\n0,0\n";
-        let e = DriveTable::from_csv_str(missing, "x").unwrap_err().to_string();
+        let e = DriveTable::from_csv_str(missing, "x")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing column 'p_Pa'"), "{e}");
         let mut ragged = grid(|s, _| s);
         ragged.push_str("0.04,5000,1\n");
-        let e = DriveTable::from_csv_str(&ragged, "x").unwrap_err().to_string();
+        let e = DriveTable::from_csv_str(&ragged, "x")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("do not have the travels"), "{e}");
         let nan = "s_m,p_Pa,dV_m3\n0,0,nan\n";
         let e = DriveTable::from_csv_str(nan, "x").unwrap_err().to_string();
-        assert!(e.contains("not finite") || e.contains("not a number"), "{e}");
+        assert!(
+            e.contains("not finite") || e.contains("not a number"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //! description = "..."
 //! [array]   # n, mass, beta, lt, r, pitch, p_atm, landscape, interp, coupling, outlet,
 //!           # orientation = "initial-state"|"as-tabulated", mass_model = "constant"|"path"
-//! [drive]   # excite = "tanh"|"pressure"|"none", f, t0, dp, pulse_start, pulse, from
+//! [drive]   # excite = "tanh"|"pressure"|"none", f, t0, dp, pulse_start, pulse, from,
+//!           # table = "none"|"builtin:paper-double"|"file:PATH.csv" (the tanh-driven shell)
 //! [solver]  # t_end, rtol, atol, dt_out, max_steps
 //! [[shell]] # position (1-based), landscape, mass, beta, polarity = "face"|"forward"|"backward"
 //! ```
@@ -141,6 +142,9 @@ pub struct DriveSection {
     pub pulse_start: Option<Quantity>,
     pub pulse: Option<Quantity>,
     pub from: Option<String>,
+    /// the tanh-driven shell's drive table (`builtin:NAME`, `file:PATH`,
+    /// or `none`: the 1-DOF shell)
+    pub table: Option<String>,
 }
 
 /// `[solver]`
@@ -181,6 +185,9 @@ pub struct ScenarioFile {
     /// where relative landscape paths are resolved (not in the file)
     #[serde(skip)]
     pub base_dir: Option<PathBuf>,
+    /// a drive table named on the command line resolves from the cwd
+    #[serde(skip)]
+    pub drive_base_dir_cwd: bool,
     /// the file or built-in it came from (not in the file)
     #[serde(skip)]
     pub origin: String,
@@ -274,6 +281,12 @@ pub struct Overrides {
     /// path (the landscape table's path-consistent M(u), column M_kg)
     #[arg(long)]
     pub mass_model: Option<String>,
+    /// the tanh-driven shell's second degree of freedom: none (it sweeps
+    /// its landscape's dV(u), the 1-DOF shell) | builtin:paper-double (the
+    /// FE shell's swept volume with its pole held, under the pressure of
+    /// the tube it compresses) | file:PATH.csv
+    #[arg(long)]
+    pub drive_table: Option<String>,
     /// far end: vented | sealed
     #[arg(long)]
     pub outlet: Option<String>,
@@ -354,6 +367,16 @@ impl ScenarioFile {
         set!(d.pulse_start, o.pulse_start);
         if o.from.is_some() {
             d.from = o.from.clone();
+        }
+        if o.drive_table.is_some() {
+            d.table = o.drive_table.clone();
+            // a user table on the command line resolves from the cwd
+            if o.drive_table
+                .as_deref()
+                .is_some_and(|t| t.starts_with("file:"))
+            {
+                self.drive_base_dir_cwd = true;
+            }
         }
         let s = &mut self.solver;
         set!(s.t_end, o.t_end);
@@ -550,6 +573,19 @@ impl ScenarioFile {
             Some("none") => Excitation::None,
             Some(o) => bail!("{}: '{o}' is not tanh | pressure | none", dt("excite")),
         };
+        let drive_table = match d.table.as_deref().map(str::trim) {
+            None | Some("none") => None,
+            Some(spec) => {
+                let base = if self.drive_base_dir_cwd {
+                    None
+                } else {
+                    self.base_dir.as_deref()
+                };
+                Some(Arc::new(
+                    landscape::DriveTable::from_spec(spec, base).with_context(|| dt("table"))?,
+                ))
+            }
+        };
         let s = &self.solver;
         let st = |field: &str| format!("{} [solver] {field}", self.origin);
         let solver = Solver {
@@ -663,6 +699,7 @@ impl ScenarioFile {
             initial: None,
             orientation,
             mass_model,
+            drive_table,
         };
         chain::validate(&sc).with_context(|| format!("scenario {}", self.origin))?;
         Ok(sc)

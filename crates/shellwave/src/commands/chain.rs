@@ -53,6 +53,7 @@ struct JsonOut<'a> {
     direction: Direction,
     coupling: chain::Coupling,
     mass_model: chain::MassModel,
+    drive_table: Option<&'a str>,
     excitation: Excitation,
     max_outside_table_m: f64,
     warnings: &'a [String],
@@ -127,6 +128,7 @@ pub fn run(args: ChainArgs) -> Result<()> {
             direction: r.direction,
             coupling: r.coupling,
             mass_model: r.mass_model,
+            drive_table: r.drive_table.as_deref(),
             excitation: r.excitation,
             max_outside_table_m: r.max_outside_table_m,
             warnings: &r.warnings,
@@ -194,6 +196,9 @@ fn print_summary(file: &ScenarioFile, r: &ChainResult, modified: bool) {
         r.mass_model.name(),
         r.landscapes.join(", ")
     );
+    if let Some(t) = &r.drive_table {
+        println!("  driven shell: pole prescribed, swept volume from the drive table {t}");
+    }
     for w in &r.warnings {
         println!("  note: {w}");
     }

@@ -1348,9 +1348,7 @@ fn run_double(args: &ShellArgs) -> Result<()> {
 
 /// Cavity pressures of `--drive-table` (Pa): the tanh drive's tube
 /// reaches about 7 kPa on the array's shell.
-const DRIVE_PRESSURES: [f64; 10] = [
-    0.0, 1e3, 2.5e3, 5e3, 7.5e3, 10e3, 12.5e3, 15e3, 20e3, 25e3,
-];
+const DRIVE_PRESSURES: [f64; 10] = [0.0, 1e3, 2.5e3, 5e3, 7.5e3, 10e3, 12.5e3, 15e3, 20e3, 25e3];
 
 /// `--drive-table`: the driven shell sampled ([`shell::analysis::driven`])
 /// and written to `drive.csv` in `--out`.
