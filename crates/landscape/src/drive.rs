@@ -343,6 +343,7 @@ fn hermite_across(x: &[f64], y: &[f64], at: f64) -> (f64, f64) {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -1979,7 +1979,11 @@ mod tests {
         let mut start = eq.clone();
         start.cavity_pressure = 0.0;
         let ev = p.evaluate(&start, w, false).unwrap();
-        assert!(p.residual_norm(&ev.residual) < 1e-9, "{}", p.residual_norm(&ev.residual));
+        assert!(
+            p.residual_norm(&ev.residual) < 1e-9,
+            "{}",
+            p.residual_norm(&ev.residual)
+        );
     }
 
     #[test]

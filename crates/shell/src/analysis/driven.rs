@@ -126,7 +126,11 @@ pub fn sample_driven_shell(
             let mut state = state.clone();
             let (mut p_at, mut dp, mut halvings) = (0.0, p, 0);
             while p_at != p {
-                let next = if (p - p_at).abs() <= dp.abs() { p } else { p_at + dp };
+                let next = if (p - p_at).abs() <= dp.abs() {
+                    p
+                } else {
+                    p_at + dp
+                };
                 match solve(&controlled.clone().with_cavity_load(next), &state, s_end) {
                     Ok(st) => {
                         state = st;
@@ -165,7 +169,11 @@ pub fn sample_driven_shell(
                 };
                 let (mut pos, mut step, mut halvings) = (a, s - a, 0);
                 while pos != s {
-                    let next = if (s - pos).abs() <= step.abs() { s } else { pos + step };
+                    let next = if (s - pos).abs() <= step.abs() {
+                        s
+                    } else {
+                        pos + step
+                    };
                     match solve(&loaded, &state, next) {
                         Ok(st) => {
                             state = st;

@@ -1343,7 +1343,11 @@ pub(crate) fn analyse_case(
     // its two ends, and its mass theirs)
     if let (Some(m), false) = (params.shell_mass_kg, landscape.is_empty()) {
         let mut pool: Vec<(f64, State)> = Vec::new();
-        for (r, st) in path.iter().zip(&path_states).take_while(|(r, _)| r.leg == 0) {
+        for (r, st) in path
+            .iter()
+            .zip(&path_states)
+            .take_while(|(r, _)| r.leg == 0)
+        {
             pool.push((r.u_pole_m, st.clone()));
         }
         for i in 1..n_plus.len() {
@@ -1362,7 +1366,9 @@ pub(crate) fn analyse_case(
                 "path mass of the pressure-loaded landscape at {found} of {} points",
                 landscape.len()
             )),
-            Err(e) => notes.push(format!("path mass of the loaded landscape not computed: {e}")),
+            Err(e) => notes.push(format!(
+                "path mass of the loaded landscape not computed: {e}"
+            )),
         }
     }
     // the minimum energy path continues from the states its halves end at
