@@ -39,8 +39,31 @@
 
 use crate::{Biased, Interpolation, Landscape, LandscapeError, Law, Polarity, Quartic, TableData};
 
-/// Name of the default landscape of the array model.
-pub const DEFAULT: &str = "paper-double";
+/// Name of the default landscape of the array model: the study's array
+/// shell on its pressure-loaded path, which with the work coupling and the
+/// driven shell's FE drive table is the reduced model that matches the FE
+/// array on the tanh drive (issue 20, docs/model.md). The minimum energy
+/// path, the default before, is `paper-double`.
+pub const DEFAULT: &str = "paper-double-loaded";
+
+/// The reduced model a built-in table belongs to, where it has one:
+/// `(table, coupling, drive table)`. The chain uses this coupling, and
+/// under a tanh drive this drive table, unless told otherwise: the
+/// pressure-loaded path gives the statics of a shell loaded by air only
+/// with the work coupling (`dV'(u) dp`), and the tanh-driven shell needs
+/// its second degree of freedom.
+pub const REDUCED_MODELS: &[(&str, &str, &str)] =
+    &[("paper-double-loaded", "work", "builtin:paper-double")];
+
+/// The coupling and the drive table of [`REDUCED_MODELS`] for a landscape
+/// labelled `label` (`builtin:NAME`), if it has them.
+pub fn reduced_model(label: &str) -> Option<(&'static str, &'static str)> {
+    let name = label.strip_prefix("builtin:")?;
+    REDUCED_MODELS
+        .iter()
+        .find(|r| r.0 == name)
+        .map(|r| (r.1, r.2))
+}
 
 /// The FE tables: `(name, CSV text)` (the text of `data/landscapes/*.csv`,
 /// each with the command that produced it in its `# command:` line).

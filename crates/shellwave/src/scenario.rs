@@ -498,8 +498,16 @@ impl ScenarioFile {
                 plausible(&at(field), what, value, range, hint, si)?;
             }
         }
+        // unless told, the landscape's own reduced model (its coupling and,
+        // under a tanh drive, its drive table), else the published paper
+        // coupling and the 1-DOF driven shell
+        let preferred = landscape::builtin::reduced_model(&land.label);
         let coupling = match a.coupling.as_deref() {
-            None | Some("paper") => Coupling::Paper,
+            None => match preferred.map(|p| p.0) {
+                Some("work") => Coupling::Work,
+                _ => Coupling::Paper,
+            },
+            Some("paper") => Coupling::Paper,
             Some("work") => Coupling::Work,
             Some(o) => bail!("{}: '{o}' is not paper | work", at("coupling")),
         };
@@ -573,7 +581,13 @@ impl ScenarioFile {
             Some("none") => Excitation::None,
             Some(o) => bail!("{}: '{o}' is not tanh | pressure | none", dt("excite")),
         };
-        let drive_table = match d.table.as_deref().map(str::trim) {
+        let tanh = matches!(excitation, Excitation::Tanh { .. });
+        let table_spec = match d.table.as_deref().map(str::trim) {
+            None if tanh => preferred.map(|p| p.1),
+            None => None,
+            Some(t) => Some(t),
+        };
+        let drive_table = match table_spec {
             None | Some("none") => None,
             Some(spec) => {
                 let base = if self.drive_base_dir_cwd {
