@@ -230,7 +230,38 @@ mod tests {
         assert!(l.swept_volume(b) > l.swept_volume(a));
         assert_eq!(
             lookup("default", Interpolation::Spline).unwrap().label,
-            "builtin:paper-double"
+            "builtin:paper-double-loaded"
+        );
+    }
+
+    #[test]
+    fn the_loaded_path_has_the_shells_states_and_barrier_and_its_reduced_model() {
+        let l = lookup("paper-double-loaded", Interpolation::Spline).unwrap();
+        let m = lookup("paper-double", Interpolation::Spline).unwrap();
+        // the same stable states and barrier (the loaded path passes
+        // through the p = 0 saddle) to the tables' resolution
+        let ((a, b), (ma, mb)) = (l.stable_states(), m.stable_states());
+        assert!(
+            (a - ma).abs() < 2e-5 && (b - mb).abs() < 2e-5,
+            "{a} {b} vs {ma} {mb}"
+        );
+        assert!(
+            (l.barrier_energy() / m.barrier_energy() - 1.0).abs() < 2e-3,
+            "{} vs {}",
+            l.barrier_energy(),
+            m.barrier_energy()
+        );
+        // it reaches the inverted branch's pressure maximum, 45.8 ml
+        let (_, hi) = l.table_range().unwrap();
+        assert!((l.swept_volume(hi) - 45.8e-6).abs() < 0.1e-6);
+        assert_eq!(
+            reduced_model("builtin:paper-double-loaded"),
+            Some(("work", "builtin:paper-double"))
+        );
+        assert_eq!(reduced_model("builtin:paper-double"), None);
+        assert_eq!(
+            lookup(DEFAULT, Interpolation::Spline).unwrap().label,
+            l.label
         );
     }
 

@@ -56,14 +56,94 @@ fn assert_close(got: &[f64], expected: &[f64], tol: f64, what: &str) {
     }
 }
 
+/// The reduced model before issue 20's default: the minimum energy path
+/// with the paper coupling and a 1-DOF driven shell.
+const MEP_PAPER: [&str; 4] = ["--landscape", "builtin:paper-double", "--coupling", "paper"];
+
+fn chain_with(base: &[&str], args: &[&str]) -> Run {
+    let all: Vec<&str> = base.iter().chain(args).copied().collect();
+    chain(&all)
+}
+
+/// The FE array's shells 2 to 4 after the N = 10 tanh drive (32 x 4,
+/// docs/fe-array.md), mm.
+const FE_ARRAY_TANH_MM: [f64; 3] = [2.467, 1.177, 0.58];
+
+/// Pin and property (docs/model.md, "The reduced model against the FE
+/// array"): the default reduced model (pressure-loaded path, work
+/// coupling, the driven shell's drive table) switches the FE array's one
+/// shell on the published tanh drive, forward, backward and at N = 12 and
+/// with the tunable shell, and puts shells 2 to 4 within 3 % of the FE
+/// array's.
+#[test]
+fn the_default_reduced_model_matches_the_fe_array_on_the_tanh_drive() {
+    let f = chain(&[]);
+    assert_eq!((f.switched, f.arrived_in_order), (1, 1));
+    assert_close(
+        &f.final_mm,
+        &[29.248, 2.429, 1.155, 0.567, 0.284],
+        0.002,
+        "final poles",
+    );
+    for (j, fe) in FE_ARRAY_TANH_MM.iter().enumerate() {
+        let got = f.final_mm[j + 1];
+        assert!(
+            (got / fe - 1.0).abs() < 0.03,
+            "shell {}: {got} vs FE {fe}",
+            j + 2
+        );
+    }
+    let b = chain(&["--scenario", "n10-backward"]);
+    assert_eq!((b.switched, b.arrived_in_order), (1, 1));
+    for j in 0..10 {
+        assert!(
+            (b.final_mm[9 - j] - (29.248 - f.final_mm[j])).abs() < 0.002,
+            "backward shell {}: {:?}",
+            10 - j,
+            b.final_mm
+        );
+    }
+    for scenario in ["n12-forward", "tunable-12p1-forward"] {
+        let r = chain(&["--scenario", scenario]);
+        assert_eq!((r.switched, r.arrived_in_order), (1, 1), "{scenario}");
+        assert!(
+            (r.final_mm[1] - 2.43).abs() < 0.01,
+            "{scenario}: {:?}",
+            r.final_mm
+        );
+    }
+    // without the drive table the driven shell sweeps its table's volume
+    // and shell 2 goes four times as far
+    let one_dof = chain(&["--drive-table", "none"]);
+    assert_close(
+        &one_dof.final_mm[..2],
+        &[29.248, 9.60],
+        0.01,
+        "1-DOF driven shell",
+    );
+}
+
+/// Pin: the 10 psi pulse on the default reduced model reaches two shells
+/// (the FE array's front reaches five before its Newton fails at 10.1 ms;
+/// docs/model.md says why no 1-DOF shell follows it).
+#[test]
+fn the_default_reduced_model_on_the_10_psi_pulse() {
+    let r = chain(&["--scenario", "p10psi-forward"]);
+    assert_eq!((r.switched, r.arrived_in_order), (2, 2));
+    let t: Vec<f64> = r.arrivals[..2].iter().map(|t| t.unwrap() * 1e3).collect();
+    assert_close(&t, &[3.067, 9.510], 0.002, "arrivals (ms)");
+}
+
 /// Pin (docs/status.md "The arrays on the FE landscape", docs/model.md): on the FE
-/// table the published N = 10 tanh drive reaches only the driven shell;
-/// each shell ahead stops at about half the travel of the one before it.
-/// Property: shell 2 ends past its saddle (9.86 mm) and short of its other
-/// state (2 H_d = 29.25 mm), so the switched count is 2 with one arrival.
+/// minimum energy path with the paper coupling (the model before issue
+/// 20's default) the published N = 10 tanh drive reaches only the driven
+/// shell; each shell ahead stops at about half the travel of the one
+/// before it. Property: shell 2 ends past its saddle (9.86 mm) and short
+/// of its other state (2 H_d = 29.25 mm), so the switched count is 2 with
+/// one arrival.
 #[test]
 fn fe_table_n10_forward_reaches_only_the_driven_shell() {
-    let r = chain(&[]);
+    let r = chain(&MEP_PAPER);
     assert_eq!((r.switched, r.arrived_in_order), (2, 1));
     assert_eq!(r.arrivals[0], Some(0.136));
     assert!(
@@ -88,7 +168,7 @@ fn fe_table_n10_forward_reaches_only_the_driven_shell() {
 /// switched), the array read from each shell's initial state.
 #[test]
 fn fe_table_n10_backward_reaches_only_the_driven_shell() {
-    let r = chain(&["--scenario", "n10-backward"]);
+    let r = chain_with(&MEP_PAPER, &["--scenario", "n10-backward"]);
     assert_eq!((r.switched, r.arrived_in_order), (2, 1));
     assert_eq!(r.arrivals[9], Some(0.136));
     assert!(
@@ -103,7 +183,7 @@ fn fe_table_n10_backward_reaches_only_the_driven_shell() {
 #[test]
 fn fe_table_n12_and_tunable_arrays_reach_only_the_driven_shell() {
     for scenario in ["n12-forward", "tunable-12p1-forward"] {
-        let r = chain(&["--scenario", scenario]);
+        let r = chain_with(&MEP_PAPER, &["--scenario", scenario]);
         assert_eq!((r.switched, r.arrived_in_order), (2, 1), "{scenario}");
     }
 }
@@ -194,7 +274,7 @@ fn stand_in_tunable_array_stops_the_wave_after_four_shells() {
 /// the first three shells in order and leaves none switched at t_end.
 #[test]
 fn fe_table_10_psi_pulse_leaves_no_shell_switched() {
-    let r = chain(&["--scenario", "p10psi-forward"]);
+    let r = chain_with(&MEP_PAPER, &["--scenario", "p10psi-forward"]);
     assert_eq!((r.switched, r.arrived_in_order), (0, 3));
     assert!(
         r.final_mm.iter().all(|u| u.abs() < 0.01),
@@ -204,14 +284,14 @@ fn fe_table_10_psi_pulse_leaves_no_shell_switched() {
 }
 
 /// Property and pin (docs/model.md, "The path-consistent mass"): the FE
-/// table carries its path mass, and on the tanh drive, whose response is
+/// minimum energy path (paper coupling) carries its path mass, and on the tanh drive, whose response is
 /// quasi-static, the path mass leaves the outcome as it is (2 switched,
 /// shell 2 at 10.69 mm); under the 10 psi pulse it switches none either
 /// but brings the first arrival earlier.
 #[test]
 fn fe_table_path_mass_changes_nothing_under_tanh_and_speeds_the_pulse() {
-    let constant = chain(&["--t-end", "0.4s"]);
-    let path = chain(&["--t-end", "0.4s", "--mass-model", "path"]);
+    let constant = chain_with(&MEP_PAPER, &["--t-end", "0.4s"]);
+    let path = chain_with(&MEP_PAPER, &["--t-end", "0.4s", "--mass-model", "path"]);
     assert_eq!(path.switched, constant.switched);
     assert_close(&path.final_mm, &constant.final_mm, 0.01, "tanh, path mass");
     assert_close(
@@ -220,15 +300,18 @@ fn fe_table_path_mass_changes_nothing_under_tanh_and_speeds_the_pulse() {
         0.005,
         "tanh, path mass",
     );
-    let pc = chain(&["-s", "p10psi-forward", "--t-end", "0.2s"]);
-    let pp = chain(&[
-        "-s",
-        "p10psi-forward",
-        "--t-end",
-        "0.2s",
-        "--mass-model",
-        "path",
-    ]);
+    let pc = chain_with(&MEP_PAPER, &["-s", "p10psi-forward", "--t-end", "0.2s"]);
+    let pp = chain_with(
+        &MEP_PAPER,
+        &[
+            "-s",
+            "p10psi-forward",
+            "--t-end",
+            "0.2s",
+            "--mass-model",
+            "path",
+        ],
+    );
     assert_eq!((pc.switched, pp.switched), (0, 0));
     let (Some(tc), Some(tp)) = (pc.arrivals[0], pp.arrivals[0]) else {
         panic!("no first arrival: {:?} {:?}", pc.arrivals, pp.arrivals);

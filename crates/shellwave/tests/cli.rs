@@ -63,10 +63,13 @@ fn default_run_is_the_published_n10_case() {
 #[test]
 fn out_writes_csvs_and_plots() {
     let d = tmp("out");
+    // the stand-in carries the wave: a velocity to plot
     let out = shellwave(&[
         "chain",
         "--n",
         "6",
+        "--landscape",
+        "builtin:paper-standin",
         "--t-end",
         "0.4s",
         "--out",
@@ -187,6 +190,24 @@ fn bad_input_fails_cleanly_naming_the_problem() {
         ),
         (vec!["chain", "--excite", "laser"], "laser"),
         (vec!["chain", "--t-end", "NaN"], "t_end"),
+        (
+            vec!["chain", "--drive-table", "builtin:nonesuch"],
+            "nonesuch",
+        ),
+        (
+            vec!["chain", "--drive-table", "file:/no/such/drive.csv"],
+            "/no/such/drive.csv",
+        ),
+        (
+            vec![
+                "chain",
+                "--drive-table",
+                "builtin:paper-double",
+                "--excite",
+                "pressure",
+            ],
+            "needs excite = tanh",
+        ),
         (vec!["figure", "fig99", "--out", "/tmp"], "fig99"),
     ];
     for (args, needle) in cases {
