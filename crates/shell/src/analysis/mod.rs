@@ -1140,6 +1140,26 @@ pub(crate) fn analyse_case(
             {
                 continue;
             }
+            // the snap's straight bridge, with nodes about H/50 apart: a
+            // table's cubic spline through its two ends alone bulges (on
+            // the array shell's 15.8 mm bridge U' > 0 over 3.5 mm and
+            // dV' < 0 over 10 mm); the nodes carry no state, and their
+            // path mass is interpolated
+            if let (true, Some(last)) = (r.snap, landscape.last().copied()) {
+                let gap = (last.u_pole_m - r.u_pole_m).abs();
+                let n = (gap / (h / 50.0)).ceil() as usize;
+                for k in 1..n {
+                    let t = k as f64 / n as f64;
+                    let mix = |a: f64, b: f64| a + t * (b - a);
+                    landscape.push(LandscapePoint {
+                        u_pole_m: mix(last.u_pole_m, r.u_pole_m),
+                        energy_j: mix(last.energy_j, r.energy_j),
+                        dv_m3: mix(last.dv_m3, r.dv_m3),
+                        p_pa: mix(last.p_pa, r.p_pa),
+                        mass_kg: None,
+                    });
+                }
+            }
             landscape.push(LandscapePoint {
                 u_pole_m: r.u_pole_m,
                 energy_j: r.energy_j,
@@ -1362,10 +1382,14 @@ pub(crate) fn analyse_case(
             }
         }
         match path_mass(problem, &mut landscape, &pool, m, h) {
-            Ok(found) => notes.push(format!(
-                "path mass of the pressure-loaded landscape at {found} of {} points",
-                landscape.len()
-            )),
+            Ok(found) => {
+                notes.push(format!(
+                    "path mass of the pressure-loaded landscape at {found} of {} points \
+                     (the snap's bridge interpolated)",
+                    landscape.len()
+                ));
+                fill_mass_linearly(&mut landscape);
+            }
             Err(e) => notes.push(format!(
                 "path mass of the loaded landscape not computed: {e}"
             )),
@@ -1565,6 +1589,37 @@ pub(crate) fn analyse_case(
         barrier_saddle_3d,
         first_instability_mode,
     })
+}
+
+/// Fills the `mass_kg` that [`path_mass`] left empty (points without a
+/// state: the nodes of a snap's bridge) by linear interpolation in the pole
+/// between the nearest points with a mass (the end value beyond them).
+fn fill_mass_linearly(points: &mut [LandscapePoint]) {
+    let known: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| p.mass_kg.map(|m| (p.u_pole_m, m)))
+        .collect();
+    if known.is_empty() {
+        return;
+    }
+    for p in points.iter_mut().filter(|p| p.mass_kg.is_none()) {
+        let u = p.u_pole_m;
+        // nearest known on either side (the points run either way)
+        let below = known
+            .iter()
+            .filter(|k| k.0 <= u)
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let above = known
+            .iter()
+            .filter(|k| k.0 >= u)
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        p.mass_kg = Some(match (below, above) {
+            (Some(a), Some(b)) if b.0 > a.0 => a.1 + (u - a.0) / (b.0 - a.0) * (b.1 - a.1),
+            (Some(a), _) => a.1,
+            (None, Some(b)) => b.1,
+            (None, None) => continue,
+        });
+    }
 }
 
 /// Sets `mass_kg` of the `points` (sorted along the pole) whose state is in
