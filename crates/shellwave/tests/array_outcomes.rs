@@ -123,15 +123,16 @@ fn the_default_reduced_model_matches_the_fe_array_on_the_tanh_drive() {
     );
 }
 
-/// Pin: the 10 psi pulse on the default reduced model reaches two shells
-/// (the FE array's front reaches five before its Newton fails at 10.1 ms;
-/// docs/model.md says why no 1-DOF shell follows it).
+/// Pin: the 10 psi pulse on the default reduced model. Two shells pass
+/// their midpoints within the 10.1 ms the FE array runs (its front reaches
+/// five before its Newton fails; docs/model.md says why no 1-DOF shell
+/// follows it), five by 0.6 s.
 #[test]
 fn the_default_reduced_model_on_the_10_psi_pulse() {
     let r = chain(&["--scenario", "p10psi-forward"]);
-    assert_eq!((r.switched, r.arrived_in_order), (2, 2));
-    let t: Vec<f64> = r.arrivals[..2].iter().map(|t| t.unwrap() * 1e3).collect();
-    assert_close(&t, &[3.067, 9.510], 0.002, "arrivals (ms)");
+    assert_eq!((r.switched, r.arrived_in_order), (5, 5));
+    let t: Vec<f64> = r.arrivals[..5].iter().map(|t| t.unwrap() * 1e3).collect();
+    assert_close(&t, &[3.063, 8.761, 17.991, 31.612, 106.956], 0.002, "arrivals (ms)");
 }
 
 /// Pin (docs/status.md "The arrays on the FE landscape", docs/model.md): on the FE
