@@ -18,7 +18,7 @@ use crate::scenario::{Overrides, ScenarioFile};
 /// The flags of the FE array (`--model fe`).
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct FeArgs {
-    /// array model: reduced (the 1-DOF chain, default) | fe (every shell a
+    /// array model: reduced (the chain of reduced shells, default) | fe (every shell a
     /// full FE shell, integrated in time)
     #[arg(long, default_value = "reduced")]
     pub model: String,

@@ -1,5 +1,5 @@
 //! `fe-array`: the array resolved by finite elements (crate `array`)
-//! against the 1-DOF chain on the same published cases: every shell's
+//! against the reduced chain (the default model) on the same published cases: every shell's
 //! pole history side by side, with the switched counts and arrival times
 //! in the caption and on the index page (issue 18).
 
@@ -120,7 +120,21 @@ fn fe_poles(c: &FeCase, title: &str) -> Figure {
     fig
 }
 
-/// The same for the 1-DOF chain, over the FE run's time span.
+/// The reduced chain's model in words: landscape, coupling, mass and the
+/// driven shell's drive table.
+fn reduced_model(r: &chain::ChainResult) -> String {
+    format!(
+        "{}, {:?} coupling, {} mass{}",
+        r.landscapes.join(" + "),
+        r.coupling,
+        r.mass_model.name(),
+        r.drive_table
+            .as_ref()
+            .map_or(String::new(), |t| format!(", drive table {t}"))
+    )
+}
+
+/// The same for the reduced chain, over the FE run's time span.
 fn chain_poles(r: &ChainResult, t_max: f64, title: &str) -> Figure {
     let mut fig = Figure::new(title, "t (ms)", "j + u_j / (2 H_d)");
     if let Some(s) = &r.series {
@@ -183,14 +197,14 @@ pub fn fe_array(out: &Path, detail: Detail) -> Result<Made> {
             chain_poles(
                 r,
                 o.t_reached,
-                &format!("1-DOF chain: {} of {} switched", r.switched, r.n),
+                &format!("reduced chain: {} of {} switched", r.switched, r.n),
             ),
         ];
         made.draw_grid(
             &figs,
             2,
             Some(&format!(
-                "{name}: FE array against the 1-DOF chain{}",
+                "{name}: FE array against the reduced chain{}",
                 study(name)
             )),
             &out.join(format!("fe-array-{name}")),
@@ -200,12 +214,13 @@ pub fn fe_array(out: &Path, detail: Detail) -> Result<Made> {
         made.number(&format!("{name}_fe_t_reached_s"), o.t_reached);
         lines.push(format!(
             "{name}: FE ({mesh} per half, {} unknowns, {} steps{ended}) switched {} of {}, \
-             arrivals {}; the 1-DOF chain switched {} of {}, arrivals {}{}",
+             arrivals {}; the reduced chain ({}) switched {} of {}, arrivals {}{}",
             o.dofs,
             o.time_steps,
             o.switched,
             o.n,
             arrivals(&o.arrival_times_s),
+            reduced_model(r),
             r.switched,
             r.n,
             arrivals(&r.arrival_times_s),
@@ -214,8 +229,8 @@ pub fn fe_array(out: &Path, detail: Detail) -> Result<Made> {
     }
     lines.push(
         "Switched: the FE array counts a shell whose pole ends past its midpoint H_d; the \
-         1-DOF chain one whose pole ends past its landscape's barrier (at a third of the \
-         travel on the FE table), so a shell the tube air holds between the two counts in the \
+         reduced chain one whose pole ends past its landscape's barrier (at a third of the \
+         travel on the FE tables), so a shell the tube air holds between the two counts in the \
          chain only"
             .into(),
     );

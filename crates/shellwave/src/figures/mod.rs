@@ -87,7 +87,7 @@ pub const FIGURES: &[(&str, &str)] = &[
     ),
     (
         "fe-array",
-        "the array resolved by finite elements against the 1-DOF chain: N = 10 tanh drive and 10 psi pulse, pole histories side by side, switched counts and arrivals",
+        "the array resolved by finite elements against the reduced chain: N = 10 tanh drive and 10 psi pulse, pole histories side by side, switched counts and arrivals",
     ),
 ];
 
