@@ -132,7 +132,12 @@ fn the_default_reduced_model_on_the_10_psi_pulse() {
     let r = chain(&["--scenario", "p10psi-forward"]);
     assert_eq!((r.switched, r.arrived_in_order), (5, 5));
     let t: Vec<f64> = r.arrivals[..5].iter().map(|t| t.unwrap() * 1e3).collect();
-    assert_close(&t, &[3.063, 8.761, 17.991, 31.612, 106.956], 0.002, "arrivals (ms)");
+    assert_close(
+        &t,
+        &[3.063, 8.761, 17.991, 31.612, 106.956],
+        0.002,
+        "arrivals (ms)",
+    );
 }
 
 /// Pin (docs/status.md "The arrays on the FE landscape", docs/model.md): on the FE

@@ -39,10 +39,20 @@ fn default_run_is_the_published_n10_case() {
     assert_eq!(v["arrival_times_s"][0].as_f64().unwrap(), 0.136);
     // the default landscape is the FE double shell, not a stand-in
     assert_eq!(v["stand_in"], serde_json::Value::Bool(false));
+    // the default reduced model, labelled; the study's outcome beside ours
+    assert_eq!(v["coupling"], "work");
+    assert_eq!(v["drive_table"], "builtin:paper-double");
+    assert_eq!(v["study"]["switched"], 10);
+    assert_eq!(v["study"]["n"], 10);
     let out = shellwave(&["chain"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("builtin:paper-double"), "{text}");
+    assert!(text.contains("builtin:paper-double-loaded"), "{text}");
+    assert!(text.contains("drive table builtin:paper-double"), "{text}");
+    assert!(
+        text.contains("the study: 10 of 10 switched; here 1 of 10: a known disagreement"),
+        "{text}"
+    );
     assert!(!text.contains("stand-in"), "{text}");
     assert!(
         !text.contains("modified by the command-line flags"),
@@ -54,6 +64,8 @@ fn default_run_is_the_published_n10_case() {
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("stand-in"), "{text}");
+    // a modified case is not compared with the study
+    assert!(!text.contains("the study:"), "{text}");
     assert!(
         text.contains("(modified by the command-line flags)"),
         "{text}"

@@ -57,6 +57,15 @@ struct JsonOut<'a> {
     excitation: Excitation,
     max_outside_table_m: f64,
     warnings: &'a [String],
+    /// the study's outcome for a published case run as published
+    study: Option<StudyOutcome>,
+}
+
+/// The study's outcome of a published case.
+#[derive(serde::Serialize)]
+struct StudyOutcome {
+    switched: usize,
+    n: usize,
 }
 
 /// Run the command.
@@ -132,6 +141,7 @@ pub fn run(args: ChainArgs) -> Result<()> {
             excitation: r.excitation,
             max_outside_table_m: r.max_outside_table_m,
             warnings: &r.warnings,
+            study: study_outcome(&file, modified).map(|(switched, n)| StudyOutcome { switched, n }),
         };
         println!("{}", serde_json::to_string(&j)?);
     } else {
@@ -178,6 +188,15 @@ fn fmt_opt(x: Option<f64>, scale: f64, prec: usize) -> String {
         .unwrap_or_else(|| "-".into())
 }
 
+/// The study's outcome `(switched, of)` for one of its published cases, run
+/// as published (a built-in scenario the flags did not modify).
+fn study_outcome(file: &ScenarioFile, modified: bool) -> Option<(usize, usize)> {
+    if modified {
+        return None;
+    }
+    crate::commands::chain_fe::published(&file.origin)
+}
+
 fn print_summary(file: &ScenarioFile, r: &ChainResult, modified: bool) {
     println!(
         "shellwave chain — {}{}",
@@ -206,6 +225,21 @@ fn print_summary(file: &ScenarioFile, r: &ChainResult, modified: bool) {
         "  switched: {} of {}   reached in order: {}",
         r.switched, r.n, r.arrived_in_order
     );
+    println!(
+        "  (switched: past the landscape's barrier at the end; reached in order: consecutive \
+         shells from the launch end past their midpoint)"
+    );
+    if let Some((s, n)) = study_outcome(file, modified) {
+        if s == r.switched {
+            println!("  the study: {s} of {n} switched, as here");
+        } else {
+            println!(
+                "  the study: {s} of {n} switched; here {} of {}: a known disagreement, \
+                 docs/status.md#the-arrays-on-the-fe-landscape",
+                r.switched, r.n
+            );
+        }
+    }
     println!("  shell   arrival (ms)   velocity to next (shells/s)   (m/s)");
     for j in 0..r.n {
         println!(
