@@ -8,6 +8,7 @@ pub mod output;
 pub mod scenario;
 pub mod studies;
 pub mod sweep;
+pub mod verdicts;
 
 /// Runs `f`, turning a panic into the error "panicked: MESSAGE", so that one
 /// failed computation (a map point, a figure, an FE analysis) does not take

@@ -137,6 +137,10 @@ pub struct Summary {
     pub seeded: Vec<String>,
     /// one entry per figure, in the order of the study
     pub figures: Vec<Entry>,
+    /// the headline results against the study ([`crate::verdicts`]),
+    /// from the figures' records
+    #[serde(default)]
+    pub verdicts: Vec<crate::verdicts::Verdict>,
 }
 
 /// Runs the command.
@@ -164,6 +168,7 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         wall_s: 0.0,
         seeded: Vec::new(),
         figures: previous_entries(&args.out, detail),
+        verdicts: Vec::new(),
     };
     if detail == Detail::Full && !args.no_seed {
         summary.seeded = seed(&args.out, &selected)?;
@@ -339,6 +344,10 @@ fn seed(out: &Path, selected: &[(&str, &str)]) -> Result<Vec<String>> {
 }
 
 fn write_outputs(summary: &Summary, out: &Path) -> Result<()> {
+    let summary = &Summary {
+        verdicts: crate::verdicts::verdicts(&summary.figures),
+        ..summary.clone()
+    };
     crate::output::write_json(summary, &out.join("summary.json"))?;
     let page = index_html(summary);
     let file = out.join("index.html");
@@ -367,6 +376,8 @@ pub fn index_html(s: &Summary) -> String {
          section{border-top:1px solid #ccc;padding:1em 0}\n\
          img{max-width:100%;border:1px solid #eee;margin:0.5em 0}\n\
          .status-failed{color:#b00}.status-unavailable{color:#a60}\n\
+         .verdict-agrees{color:#070}.verdict-disagrees{color:#b00;font-weight:bold}\n\
+         .verdict-unavailable{color:#a60}\n\
          table{border-collapse:collapse;font-size:90%}\n\
          td,th{border:1px solid #ddd;padding:2px 8px;text-align:left}\n\
          p.caption{font-size:92%;line-height:1.35}\n</style>\n</head>\n<body>\n",
@@ -395,13 +406,44 @@ pub fn index_html(s: &Summary) -> String {
     ));
     for e in &s.figures {
         h.push_str(&format!(
-            "<li><a href=\"#{0}\">{0}</a>: {1} <span class=\"status-{2}\">({2})</span></li>\n",
+            "<li><a href=\"#{0}\">{0}</a>: {1} <span class=\"status-{2}\">({3})</span></li>\n",
             esc(&e.name),
             esc(&e.description),
-            status_text(e.status)
+            status_text(e.status),
+            status_label(e.status)
         ));
     }
     h.push_str("</ul>\n");
+    if !s.verdicts.is_empty() {
+        h.push_str(
+            "<h2 id=\"verdicts\">The results against the study</h2>\n<p>\"Drawn\" above means a \
+             figure was made; here each headline number is set against the study's.</p>\n\
+             <table><tr><th>result</th><th>figure</th><th>the study</th><th>shellwave</th>\
+             <th>verdict</th><th>detail</th><th>why</th></tr>\n",
+        );
+        for v in &s.verdicts {
+            let (class, word) = match v.outcome {
+                crate::verdicts::Outcome::Agrees => ("agrees", "agrees"),
+                crate::verdicts::Outcome::Disagrees => ("disagrees", "disagrees"),
+                crate::verdicts::Outcome::NotComparable => ("unavailable", "not comparable"),
+            };
+            let why = v
+                .docs
+                .as_ref()
+                .map_or(String::new(), |d| format!("<code>{}</code>", esc(d)));
+            h.push_str(&format!(
+                "<tr><td>{result}</td><td><a href=\"#{fig}\">{fig}</a></td><td>{study}</td>\
+                 <td>{ours}</td><td class=\"verdict-{class}\">{word}</td><td>{detail}</td>\
+                 <td>{why}</td></tr>\n",
+                result = esc(&v.result),
+                fig = esc(&v.figure),
+                study = esc(&v.study),
+                ours = esc(v.ours.as_deref().unwrap_or("-")),
+                detail = esc(&v.detail),
+            ));
+        }
+        h.push_str("</table>\n");
+    }
     for e in &s.figures {
         h.push_str(&format!(
             "<section id=\"{0}\">\n<h2>{0}</h2>\n<p>{1}</p>\n",
@@ -466,6 +508,15 @@ pub fn index_html(s: &Summary) -> String {
     h
 }
 
+/// The status as the page says it: a figure is "drawn", not "ok".
+fn status_label(s: Status) -> &'static str {
+    match s {
+        Status::Ok => "drawn",
+        Status::Failed => "failed",
+        Status::Unavailable => "not drawn yet",
+    }
+}
+
 fn status_text(s: Status) -> &'static str {
     match s {
         Status::Ok => "ok",
@@ -521,8 +572,17 @@ mod tests {
                     numbers: serde_json::Map::new(),
                 },
             ],
+            verdicts: Vec::new(),
+        };
+        let s = Summary {
+            verdicts: crate::verdicts::verdicts(&s.figures),
+            ..s
         };
         let h = index_html(&s);
+        // a figure is drawn; a result agrees or not
+        assert!(h.contains("(drawn)"), "{h}");
+        assert!(h.contains("The results against the study"));
+        assert!(h.contains("not comparable"));
         assert!(h.contains("a &lt;b&gt; &amp; c"));
         assert!(h.contains("U_b &lt; 1 mJ"));
         assert!(h.contains("<img src=\"fig1-landscapes.png\""));
