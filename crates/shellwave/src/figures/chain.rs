@@ -66,8 +66,14 @@ pub fn velocity(runs: &[(String, &ChainResult)], title: &str) -> Figure {
         }
         let mut pts: Vec<(f64, f64)> = x.into_iter().zip(y).collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // a run with no measured velocity says so in the legend
+        let label = if pts.iter().all(|p| !p.1.is_finite()) {
+            format!("{label} (no wave)")
+        } else {
+            label.clone()
+        };
         let (x, y): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
-        fig.push(Series::line(label.clone(), x, y).with_markers().color(i));
+        fig.push(Series::line(label, x, y).with_markers().color(i));
     }
     fig
 }

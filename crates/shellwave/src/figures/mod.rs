@@ -281,7 +281,11 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
                 .zip(results.iter())
                 .collect();
             let note = results.first().map(stand_in_note).unwrap_or_default();
-            let fig = chain::velocity(&runs, &format!("Wave velocity along the array{note}"));
+            let on = results
+                .first()
+                .map(|r| format!(" ({})", r.landscapes.join(", ")))
+                .unwrap_or_default();
+            let fig = chain::velocity(&runs, &format!("Wave velocity along the array{on}{note}"));
             made.draw(&fig, &out.join("fig9-velocity"))?;
         }
         "fig10" => {
