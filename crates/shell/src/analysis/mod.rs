@@ -53,6 +53,7 @@ pub mod driven;
 pub mod harmonic;
 pub mod inverted;
 mod landscape;
+mod mep;
 pub mod tunable;
 
 pub use double::{
@@ -1143,126 +1144,27 @@ pub(crate) fn analyse_case(
     let want_mass = params.mep && params.shell_mass_kg.is_some();
     let mut mep_pool: Vec<(f64, State)> = Vec::new();
     if params.mep {
-        if let Some((si, _)) = &saddle {
+        if let Some((si, sst)) = &saddle {
             if let Some((ss, _, a, b)) = saddle_states.iter().find(|(_, k, _, _)| k == si) {
-                let mode = unstable_mode(&pressure_problem, ss, a, b, monitor);
-                if mode.is_none() {
-                    notes.push(
-                        "inverse iteration found no unstable mode at the saddle: nudged along \
-                         the branch instead"
-                            .into(),
-                    );
-                }
-                let (wa, wb) = (monitor(a), monitor(b));
-                let along: Vec<[f64; 2]> = a
-                    .displacement
-                    .iter()
-                    .zip(&b.displacement)
-                    .map(|(ya, yb)| {
-                        let d = wb - wa;
-                        if d.abs() > 0.0 {
-                            [(yb[0] - ya[0]) / d, (yb[1] - ya[1]) / d]
-                        } else {
-                            [0.0; 2]
-                        }
-                    })
-                    .collect();
-                let direction = mode.unwrap_or(along);
-                let mut rp = relax_params;
-                rp.max_monitor_step = Some(h / 50.0);
-                let mut halves = Vec::new();
-                for sign in [1.0, -1.0] {
-                    // nudge the pole by 1 % of H along the mode; should the
-                    // descent's step collapse, once more from 3 % with
-                    // steps ten times shorter
-                    let mut outcome = Err(ShellError::InvalidInput("not tried".into()));
-                    for (nudge, dt) in [(0.01, 1.0), (0.03, 0.1)] {
-                        let mut start = ss.clone();
-                        for (x, d) in start.displacement.iter_mut().zip(&direction) {
-                            for k in 0..2 {
-                                x[k] += sign * nudge * h * d[k];
-                            }
-                        }
-                        start.cavity_pressure = 0.0;
-                        let mut rpt = rp;
-                        rpt.initial_dt *= dt;
-                        rpt.max_monitor_step = rp.max_monitor_step.map(|m| m * dt.max(0.3));
-                        outcome = relax(&pressure_problem, &start, 0.0, &rpt, monitor, want_mass);
-                        match &outcome {
-                            Ok(_) => break,
-                            Err(e) => notes.push(format!(
-                                "MEP half ({sign}) from a nudge of {:.0} % of H: {e}",
-                                100.0 * nudge
-                            )),
-                        }
-                    }
-                    match outcome {
-                        Ok(r) => {
-                            newton_iterations += r.solves;
-                            notes.push(format!(
-                                "MEP half ({sign}): {} steps, {} rejected, ends at pole {:.3} mm",
-                                r.points.len(),
-                                r.rejections,
-                                monitor(&r.state) * 1e3
-                            ));
-                            halves.push((r.points, r.state, r.states));
-                        }
-                        Err(e) => notes.push(format!("MEP descent failed: {e}")),
-                    }
-                }
-                if let Some((_, sst)) = &saddle {
-                    if want_mass {
-                        mep_pool.push((sst.u_pole_m, ss.clone()));
-                    }
-                    mep.push(LandscapePoint {
-                        u_pole_m: sst.u_pole_m,
-                        energy_j: sst.energy_j,
-                        dv_m3: sst.dv_m3,
-                        p_pa: 0.0,
-                        mass_kg: None,
-                    });
-                    for (half, end, states) in halves {
-                        // keep the points that move the pole monotonically
-                        // away from the saddle (the descent may wander back
-                        // and forth along soft modes near the minimum), up
-                        // to the pole of the state the descent ends at,
-                        // then that state (an overshoot past it is dropped:
-                        // the continuation beyond starts from that state)
-                        let Some(last) = half.last().copied() else {
-                            continue;
-                        };
-                        let dir = (last.monitor - sst.u_pole_m).signum();
-                        let mut reached = sst.u_pole_m;
-                        let point = |p: &crate::solver::RelaxPoint| LandscapePoint {
-                            u_pole_m: p.monitor,
-                            energy_j: p.energy,
-                            dv_m3: p.volume - v_ref,
-                            p_pa: 0.0,
-                            mass_kg: None,
-                        };
-                        for (k, p) in half.iter().enumerate() {
-                            let ahead = (p.monitor - reached) * dir > 1e-9 * h;
-                            let before_end = (last.monitor - p.monitor) * dir > 1e-9 * h;
-                            if ahead && before_end {
-                                reached = p.monitor;
-                                mep.push(point(p));
-                                if let Some(st) = states.get(k) {
-                                    mep_pool.push((p.monitor, st.clone()));
-                                }
-                            }
-                        }
-                        mep.push(point(&last));
-                        if let Some(st) = states.last() {
-                            mep_pool.push((last.monitor, st.clone()));
-                        }
-                        if dir > 0.0 {
-                            mep_ends.0 = Some(end);
-                        } else {
-                            mep_ends.1 = Some(end);
-                        }
-                    }
-                }
-                mep.sort_by(|x, y| y.u_pole_m.total_cmp(&x.u_pole_m));
+                let d = mep::descend(
+                    &pressure_problem,
+                    mep::Saddle {
+                        state: ss,
+                        stationary: sst,
+                        a,
+                        b,
+                    },
+                    monitor,
+                    relax_params,
+                    h,
+                    v_ref,
+                    want_mass,
+                );
+                newton_iterations += d.solves;
+                notes.extend(d.notes);
+                mep = d.points;
+                mep_ends = d.ends;
+                mep_pool = d.pool;
             }
         }
     }
