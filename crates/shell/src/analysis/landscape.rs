@@ -4,6 +4,7 @@
 
 use super::{LandscapePoint, PathRecord, StationaryState};
 use crate::assembly::{Problem, State};
+use crate::continuation::snap::{trace_volume_legs, SnapPathParams};
 use crate::error::ShellError;
 use crate::material::NeoHookean;
 
@@ -147,4 +148,55 @@ pub(super) fn path_mass(
         found += 1;
     }
     Ok(found)
+}
+
+/// A table continued past one of its ends: the volume-controlled trace
+/// from the state `end` by the volume change `reach` (signed), kept up to a
+/// pole travel of `H/4` (`scales = (v_ref, h)`, `v_ref` the natural cavity
+/// volume), as table points, and with `want_mass` the `(pole, state)` of
+/// each for the path mass. Empty where the trace fails.
+pub(super) fn trace_beyond(
+    problem: &Problem<NeoHookean>,
+    end: &State,
+    reach: f64,
+    sp: &SnapPathParams,
+    monitor: &dyn Fn(&State) -> f64,
+    scales: (f64, f64),
+    want_mass: bool,
+) -> (Vec<LandscapePoint>, Vec<(f64, State)>) {
+    let (v_ref, h) = scales;
+    let offset = problem.cavity_volume(end) - v_ref;
+    let Ok(path) = trace_volume_legs(problem, end, &[reach], sp, monitor) else {
+        return (Vec::new(), Vec::new());
+    };
+    let n = path.limit_point.map_or(path.points.len(), |i| i + 1);
+    let start = path.points.first().map_or(0.0, |p| p.monitor);
+    let kept: Vec<usize> = (1..n)
+        .take_while(|&i| (path.points[i - 1].monitor - start).abs() < 0.25 * h)
+        .collect();
+    let points = kept
+        .iter()
+        .map(|&i| {
+            let p = path.points[i];
+            LandscapePoint {
+                u_pole_m: p.monitor,
+                energy_j: p.energy,
+                dv_m3: offset + p.volume_change,
+                p_pa: p.pressure,
+                mass_kg: None,
+            }
+        })
+        .collect();
+    let states = if want_mass {
+        kept.iter()
+            .filter_map(|&i| {
+                path.states
+                    .get(i)
+                    .map(|st| (path.points[i].monitor, st.clone()))
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    (points, states)
 }

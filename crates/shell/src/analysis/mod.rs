@@ -1259,46 +1259,17 @@ pub(crate) fn analyse_case(
         // states without leaving the table: up to half the cavity volume,
         // kept up to a pole travel of H/4 beyond the end state
         let reach = 0.5 * v_scale.abs();
-        let beyond = |end: &Option<State>, dir: f64| -> (Vec<LandscapePoint>, Vec<(f64, State)>) {
-            let Some(end) = end else {
-                return (Vec::new(), Vec::new());
-            };
-            let offset = problem.cavity_volume(end) - v_ref;
-            match trace_volume_legs(problem, end, &[dir * reach], &sp, monitor) {
-                Ok(path) => {
-                    let n = path.limit_point.map_or(path.points.len(), |i| i + 1);
-                    let start = path.points.first().map_or(0.0, |p| p.monitor);
-                    let kept: Vec<usize> = (1..n)
-                        .take_while(|&i| (path.points[i - 1].monitor - start).abs() < 0.25 * h)
-                        .collect();
-                    let points = kept
-                        .iter()
-                        .map(|&i| {
-                            let p = path.points[i];
-                            LandscapePoint {
-                                u_pole_m: p.monitor,
-                                energy_j: p.energy,
-                                dv_m3: offset + p.volume_change,
-                                p_pa: p.pressure,
-                                mass_kg: None,
-                            }
-                        })
-                        .collect();
-                    let states = if want_mass {
-                        kept.iter()
-                            .filter_map(|&i| {
-                                path.states
-                                    .get(i)
-                                    .map(|st| (path.points[i].monitor, st.clone()))
-                            })
-                            .collect()
-                    } else {
-                        Vec::new()
-                    };
-                    (points, states)
-                }
-                Err(_) => (Vec::new(), Vec::new()),
-            }
+        let beyond = |end: &Option<State>, dir: f64| match end {
+            Some(end) => landscape::trace_beyond(
+                problem,
+                end,
+                dir * reach,
+                &sp,
+                monitor,
+                (v_ref, h),
+                want_mass,
+            ),
+            None => (Vec::new(), Vec::new()),
         };
         let (mut ext, pool_above) = beyond(&mep_ends.0, 1.0);
         mep_pool.extend(pool_above);
