@@ -47,7 +47,7 @@ pub struct MapArgs {
     /// shells; the T axis is then the total thickness 2T)
     #[arg(long, default_value = "single", value_name = "KIND")]
     pub kind: String,
-    /// Grid of dome heights as ratios H/R, START:END:COUNT (e.g. 0.39:0.78:10)
+    /// Grid of dome heights as ratios H/R, START:END:COUNT (e.g. 0.39:0.78:10; log:START:END:COUNT spaces them geometrically)
     #[arg(
         long = "h-over-r",
         value_name = "START:END:COUNT",
@@ -56,7 +56,7 @@ pub struct MapArgs {
         conflicts_with_all = ["h", "t"]
     )]
     pub h_over_r: Option<String>,
-    /// Grid of wall thicknesses as ratios T/R, START:END:COUNT (e.g. 0.04:0.25:10)
+    /// Grid of wall thicknesses as ratios T/R, START:END:COUNT (e.g. 0.04:0.25:10; log:START:END:COUNT spaces them geometrically)
     #[arg(
         long = "t-over-r",
         value_name = "START:END:COUNT",
@@ -460,13 +460,21 @@ pub struct GridAxis {
 }
 
 /// Parses `START:END:COUNT` (values of dimension `dim`; a pure number
-/// for ratios) into `COUNT` evenly spaced positive values.
+/// for ratios) into `COUNT` evenly spaced positive values; `lin:` before
+/// it says the same, `log:` spaces them geometrically.
 pub fn parse_range(flag: &str, what: &str, text: &str, dim: Dimension) -> Result<GridAxis> {
     let example = match dim {
         Dimension::Dimensionless => "0.04:0.25:10",
         _ => "2mm:6mm:10",
     };
-    let parts: Vec<&str> = text.split(':').collect();
+    // `lin:START:END:COUNT` is the plain form said out loud; `log:` spaces
+    // the points geometrically
+    let (log, body) = match text.trim().split_once(':') {
+        Some(("lin", rest)) => (false, rest),
+        Some(("log", rest)) => (true, rest),
+        _ => (false, text),
+    };
+    let parts: Vec<&str> = body.split(':').collect();
     if parts.len() != 3 || parts.iter().any(|p| p.trim().is_empty()) {
         bail!("{flag} '{text}': expected START:END:COUNT (e.g. {example})");
     }
@@ -507,6 +515,8 @@ pub fn parse_range(flag: &str, what: &str, text: &str, dim: Dimension) -> Result
             .map(|i| {
                 if i + 1 == n {
                     b
+                } else if log {
+                    a * (b / a).powf(i as f64 / (n - 1) as f64)
                 } else {
                     let v = a + (b - a) * i as f64 / (n - 1) as f64;
                     // (b - a) i overflows near f64::MAX: scale the fraction
@@ -834,8 +844,22 @@ pub fn run_records(args: MapArgs) -> Result<Vec<MapRecord>> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ranges_are_linear_by_default_and_with_lin_and_geometric_with_log() {
+        let d = Dimension::Length;
+        let plain = parse_range("--t", "thickness", "2mm:6mm:3", d).unwrap();
+        let lin = parse_range("--t", "thickness", "lin:2mm:6mm:3", d).unwrap();
+        assert_eq!(plain.values, lin.values);
+        assert!((plain.values[1] - 4e-3).abs() < 1e-15);
+        let log = parse_range("--t", "thickness", "log:1mm:100mm:3", d).unwrap();
+        assert!((log.values[1] - 10e-3).abs() < 1e-15, "{:?}", log.values);
+        assert_eq!(log.values[2], 0.1);
+        assert!(parse_range("--t", "thickness", "log:1mm:100mm", d).is_err());
+    }
 
     /// The keys are part of the shipped map seeds (`data/fe/map-*/map.csv`,
     /// figure records): their text must not change.

@@ -22,7 +22,10 @@ pub struct SweepArgs {
     pub scenario: Option<String>,
     #[command(flatten)]
     pub overrides: Overrides,
-    /// a swept parameter: NAME=V1,V2,... or NAME=LO:HI:COUNT (repeatable)
+    /// a swept parameter: NAME=V1,V2,... or NAME=LO:HI:COUNT (COUNT evenly
+    /// spaced points from LO to HI, not a step: f=10:40:4 is 10, 20, 30,
+    /// 40; also lin:LO:HI:COUNT, and log:LO:HI:COUNT for geometric
+    /// spacing) (repeatable)
     #[arg(long = "set", required = true)]
     pub set: Vec<String>,
     /// output folder (sweep.csv, sweep.summary.json)
@@ -91,7 +94,17 @@ fn values(spec: &str) -> Result<(String, Vec<String>)> {
             NAMES.join(", ")
         );
     }
+    // `lin:LO:HI:COUNT` is the plain form said out loud; `log:` spaces the
+    // points geometrically (LO and HI of one sign)
+    let (log, vals) = match vals.trim().split_once(':') {
+        Some(("lin", rest)) => (false, rest),
+        Some(("log", rest)) => (true, rest),
+        _ => (false, vals),
+    };
     let parts: Vec<&str> = vals.split(':').collect();
+    if log && parts.len() != 3 {
+        bail!("--set '{spec}': log: needs LO:HI:COUNT (e.g. beta=log:0.1kg/s:10kg/s:5)");
+    }
     let list: Vec<String> = if parts.len() == 3 {
         let split = |s: &str| -> (f64, String) {
             let t = s.trim();
@@ -120,10 +133,15 @@ fn values(spec: &str) -> Result<(String, Vec<String>)> {
             );
         }
         let unit = if unit.is_empty() { unit_hi } else { unit };
+        if log && (lo * hi <= 0.0 || (lo * hi).is_nan()) {
+            bail!("--set '{spec}': log: needs LO and HI of one sign, neither zero");
+        }
         (0..count)
             .map(|i| {
                 let x = if count == 1 {
                     lo
+                } else if log {
+                    lo * (hi / lo).powf(i as f64 / (count - 1) as f64)
                 } else {
                     lo + (hi - lo) * i as f64 / (count - 1) as f64
                 };
@@ -273,4 +291,23 @@ pub fn run(args: SweepArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_count_points_and_log_is_geometric() {
+        let (name, v) = values("f=10:40:4").unwrap();
+        assert_eq!(name, "f");
+        assert_eq!(v, ["10", "20", "30", "40"]);
+        assert_eq!(values("f=lin:10:40:4").unwrap().1, v);
+        let (_, g) = values("beta=log:0.1kg/s:10kg/s:3").unwrap();
+        assert_eq!(g, ["0.1kg/s", "1kg/s", "10kg/s"]);
+        let e = values("beta=log:0:1:3").unwrap_err().to_string();
+        assert!(e.contains("one sign"), "{e}");
+        assert!(values("beta=log:1,2").is_err());
+    }
 }
