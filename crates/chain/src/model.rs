@@ -332,19 +332,51 @@ impl Model {
     /// index of a collapsed tube, if any.
     #[inline]
     pub fn evaluate(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
-        self.load_state(t, y, sc);
+        self.evaluate_impl::<true>(t, y, dp_in, sc)
+    }
+
+    /// What [`Model::energy`] needs of [`Model::evaluate`]: every shell's
+    /// `u`, `v`, `dV` (and path mass) and the tube volumes, the same values
+    /// bit for bit, without the quartic's force or the tube pressures (their
+    /// divisions are most of an evaluation); the force and pressure
+    /// buffers are left stale.
+    #[inline]
+    pub fn evaluate_energy_state(&self, t: f64, y: &[f64], sc: &mut Scratch) {
+        let _ = self.evaluate_impl::<false>(t, y, 0.0, sc);
+    }
+
+    #[inline(always)]
+    fn evaluate_impl<const FORCES: bool>(
+        &self,
+        t: f64,
+        y: &[f64],
+        dp_in: f64,
+        sc: &mut Scratch,
+    ) -> Option<usize> {
+        self.load_prescribed(t, sc);
         let path_mass = self.mass_model == MassModel::Path;
         for g in &self.groups {
             for run in &g.shells {
                 let run = run.clone();
+                // the run's integrated shells (their u, v come from y, copied
+                // within the loops that use them) and its prescribed shell
+                let free = self.free_part(&run);
+                let prescribed = self.layout.prescribed.filter(|p| run.contains(p));
                 match g.landscape.law() {
-                    Law::Quartic(q) => self.fill(run.clone(), sc, |u| ForceVolume {
-                        force: q.force(u),
-                        dv: q.a * u,
-                        dv_slope: q.a,
-                    }),
+                    Law::Quartic(q) => {
+                        let law = |u: f64| ForceVolume {
+                            force: if FORCES { q.force(u) } else { 0.0 },
+                            dv: q.a * u,
+                            dv_slope: q.a,
+                        };
+                        self.fill(free, y, sc, law);
+                        if let Some(p) = prescribed {
+                            self.fill_one(p, sc, law);
+                        }
+                    }
                     Law::Table(tab) if path_mass && tab.has_mass() => {
                         // one table look-up for force, volume and mass
+                        self.copy_state(free, y, sc);
                         for s in run {
                             let [f, v, v1, m, dm] = tab.force_volume_mass(sc.u[s]);
                             sc.force[s] = f;
@@ -355,15 +387,27 @@ impl Model {
                         }
                         continue;
                     }
-                    Law::Table(tab) => self.fill(run.clone(), sc, |u| {
-                        let (force, dv, dv_slope) = tab.force_and_volume(u);
-                        ForceVolume {
-                            force,
-                            dv,
-                            dv_slope,
+                    Law::Table(tab) => {
+                        let law = |u: f64| {
+                            let (force, dv, dv_slope) = tab.force_and_volume(u);
+                            ForceVolume {
+                                force,
+                                dv,
+                                dv_slope,
+                            }
+                        };
+                        self.fill(free, y, sc, law);
+                        if let Some(p) = prescribed {
+                            self.fill_one(p, sc, law);
                         }
-                    }),
-                    _ => self.fill(run.clone(), sc, |u| g.landscape.force_volume(u)),
+                    }
+                    _ => {
+                        let law = |u: f64| g.landscape.force_volume(u);
+                        self.fill(free, y, sc, law);
+                        if let Some(p) = prescribed {
+                            self.fill_one(p, sc, law);
+                        }
+                    }
                 }
                 if path_mass {
                     for s in run {
@@ -383,45 +427,115 @@ impl Model {
                 None => sc.prescribed_rate = sc.dv_slope[p] * sc.v[p],
             }
         }
-        self.tube_pressures(dp_in, sc)
+        if FORCES {
+            self.tube_pressures(dp_in, sc)
+        } else {
+            self.tube_volumes(sc);
+            None
+        }
     }
 
-    /// The shells' part of [`Model::evaluate`] for the consecutive shells
-    /// `run` of one law `law(u)` (monomorphised, over contiguous slices: no
-    /// per-shell dispatch or bounds checks).
+    /// The enclosed tubes' volumes alone (see [`Model::tube_pressures`]).
+    #[inline(always)]
+    fn tube_volumes(&self, sc: &mut Scratch) {
+        let n = self.layout.n;
+        let v0 = self.v0;
+        if n >= 2 {
+            let right = &sc.dv[1..n];
+            let left = &sc.dv[..n - 1];
+            let volume = &mut sc.volume[1..n];
+            for ((vol, &r), &l) in volume.iter_mut().zip(right).zip(left) {
+                *vol = v0 + r - l;
+            }
+        }
+        for tube in [0, n] {
+            if self.layout.tubes[tube] == TubeKind::Enclosed {
+                let right = if tube < n { sc.dv[tube] } else { 0.0 };
+                let left = if tube >= 1 { sc.dv[tube - 1] } else { 0.0 };
+                sc.volume[tube] = v0 + right - left;
+            }
+        }
+    }
+
+    /// The integrated shells of `run` (a range within the contiguous
+    /// `first_free..first_free + n_free()`).
+    #[inline(always)]
+    fn free_part(&self, run: &std::ops::Range<usize>) -> std::ops::Range<usize> {
+        let first = self.layout.first_free;
+        let end = first + self.layout.n_free();
+        let a = run.start.max(first);
+        let b = run.end.min(end).max(a);
+        a..b
+    }
+
+    /// The shells' part of [`Model::evaluate`] for the consecutive
+    /// integrated shells `run` of one law `law(u)`: `u`, `v` from `y` into
+    /// the scratch and `U'`, `dV`, `dV'` (monomorphised, over contiguous
+    /// slices: no per-shell dispatch or bounds checks, the copies ride along
+    /// in the same loop).
     #[inline(always)]
     fn fill<F: Fn(f64) -> ForceVolume>(
         &self,
         run: std::ops::Range<usize>,
+        y: &[f64],
         sc: &mut Scratch,
         law: F,
     ) {
-        let u = &sc.u[run.clone()];
+        let nf = self.layout.n_free();
+        let first = self.layout.first_free;
+        let (a, b) = (run.start - first, run.end - first);
+        let yu = &y[a..b];
+        let yv = &y[nf + a..nf + b];
         let dv0 = &self.dv0[run.clone()];
+        let u = &mut sc.u[run.clone()];
+        let v = &mut sc.v[run.clone()];
         let force = &mut sc.force[run.clone()];
         let dv = &mut sc.dv[run.clone()];
         let slope = &mut sc.dv_slope[run];
-        for ((((f, d), sl), &uu), &d0) in force
-            .iter_mut()
-            .zip(dv.iter_mut())
-            .zip(slope.iter_mut())
-            .zip(u)
-            .zip(dv0)
-        {
+        let len = yu.len();
+        let (yv, dv0, v, force, dv, slope) = (
+            &yv[..len],
+            &dv0[..len],
+            &mut v[..len],
+            &mut force[..len],
+            &mut dv[..len],
+            &mut slope[..len],
+        );
+        let u = &mut u[..len];
+        for i in 0..len {
+            let uu = yu[i];
+            u[i] = uu;
+            v[i] = yv[i];
             let fv = law(uu);
-            *f = fv.force;
-            *d = fv.dv - d0;
-            *sl = fv.dv_slope;
+            force[i] = fv.force;
+            dv[i] = fv.dv - dv0[i];
+            slope[i] = fv.dv_slope;
         }
     }
 
-    /// The free shells' `u, v` from `y` and the prescribed shell's motion.
+    /// [`Model::fill`] for the prescribed shell `p` (its `u`, `v` already
+    /// in the scratch).
     #[inline(always)]
-    fn load_state(&self, t: f64, y: &[f64], sc: &mut Scratch) {
+    fn fill_one<F: Fn(f64) -> ForceVolume>(&self, p: usize, sc: &mut Scratch, law: F) {
+        let fv = law(sc.u[p]);
+        sc.force[p] = fv.force;
+        sc.dv[p] = fv.dv - self.dv0[p];
+        sc.dv_slope[p] = fv.dv_slope;
+    }
+
+    /// `u`, `v` of the integrated shells `run` from `y` into the scratch.
+    #[inline(always)]
+    fn copy_state(&self, run: std::ops::Range<usize>, y: &[f64], sc: &mut Scratch) {
         let nf = self.layout.n_free();
         let first = self.layout.first_free;
-        sc.u[first..first + nf].copy_from_slice(&y[..nf]);
-        sc.v[first..first + nf].copy_from_slice(&y[nf..2 * nf]);
+        let (a, b) = (run.start - first, run.end - first);
+        sc.u[run.clone()].copy_from_slice(&y[a..b]);
+        sc.v[run].copy_from_slice(&y[nf + a..nf + b]);
+    }
+
+    /// The prescribed shell's `u`, `v` at `t` into the scratch.
+    #[inline(always)]
+    fn load_prescribed(&self, t: f64, sc: &mut Scratch) {
         if let Some(p) = self.layout.prescribed {
             let (u, v) = self.prescribed_motion(p, t);
             sc.u[p] = u;
@@ -437,14 +551,24 @@ impl Model {
         let n = self.layout.n;
         let (p_atm, v0) = (self.p_atm, self.v0);
         let mut collapsed = None;
-        // interior tubes are always enclosed
-        for tube in 1..n {
-            let v = v0 + sc.dv[tube] - sc.dv[tube - 1];
-            sc.volume[tube] = v;
-            if v <= 0.0 {
-                collapsed = Some(tube);
+        // interior tubes are always enclosed: one branch-free pass over
+        // contiguous slices (it vectorises), counting collapsed tubes, and
+        // only when there is one a second pass to name the last of them
+        if n >= 2 {
+            let right = &sc.dv[1..n];
+            let left = &sc.dv[..n - 1];
+            let volume = &mut sc.volume[1..n];
+            let dp = &mut sc.dp[1..n];
+            let mut n_collapsed = 0usize;
+            for (((vol, p), &r), &l) in volume.iter_mut().zip(dp.iter_mut()).zip(right).zip(left) {
+                let v = v0 + r - l;
+                *vol = v;
+                n_collapsed += usize::from(v <= 0.0);
+                *p = gas::gauge_pressure(p_atm, v0, v);
             }
-            sc.dp[tube] = gas::gauge_pressure(p_atm, v0, v);
+            if n_collapsed > 0 {
+                collapsed = volume.iter().rposition(|&v| v <= 0.0).map(|k| k + 1);
+            }
         }
         for tube in [0, n] {
             sc.dp[tube] = match self.layout.tubes[tube] {
@@ -488,13 +612,22 @@ impl Model {
     /// Energy of the integrated system (after [`Model::evaluate`]).
     pub fn energy(&self, sc: &Scratch) -> EnergyParts {
         let mut e = EnergyParts::default();
+        // A shell at exactly its initial u adds U(u^0) - U(u^0) = +0 and a
+        // tube at exactly V0 adds p_atm (V0 ln 1 + 0) = +0 (the wave's
+        // precursor decays to below the rounding of V0 ahead of it): adding
+        // +0 leaves a sum as it is (its terms are never -0), so those are
+        // skipped, with their logarithms.
         for &s in &self.layout.free {
             e.kinetic += self.kinetic(sc, s);
-            e.shell += self.landscapes[s].energy(sc.u[s]) - self.energy0[s];
+            let u = sc.u[s];
+            if u != self.u0[s] {
+                e.shell += self.landscapes[s].energy(u) - self.energy0[s];
+            }
         }
         for (tube, kind) in self.layout.tubes.iter().enumerate() {
-            if *kind == TubeKind::Enclosed {
-                e.gas += gas::energy(self.p_atm, self.v0, sc.volume[tube]);
+            let v = sc.volume[tube];
+            if *kind == TubeKind::Enclosed && v != self.v0 {
+                e.gas += gas::energy(self.p_atm, self.v0, v);
             }
         }
         e
@@ -579,31 +712,32 @@ impl ode::OdeSystem for ChainSystem {
         let first = m.layout.first_free;
         let (du, rest) = dydt.split_at_mut(nf);
         let (dv, quad) = rest.split_at_mut(nf);
-        du.copy_from_slice(&y[nf..2 * nf]);
-        let mut diss = 0.0;
-        let mut nc = 0.0;
-        let v = &sc.v[first..first + nf];
+        // the integrated shells' velocities, straight from the state
+        let v = &y[nf..2 * nf];
+        let du = &mut du[..nf];
         let force = &sc.force[first..first + nf];
         let slope = &sc.dv_slope[first..first + nf];
         let left = &sc.dp[first..first + nf];
         let right = &sc.dp[first + 1..first + nf + 1];
         let damping = &m.damping[first..first + nf];
         let inv_mass = &m.inv_mass[first..first + nf];
+        let dv = &mut dv[..nf];
+        // u' = v and the accelerations: element-wise loops over equal-length
+        // slices (they vectorise); the ledger's sums come after, in one pass
         match (m.coupling, m.mass_model) {
             (Coupling::Paper, MassModel::Constant) => {
                 let a = m.area;
                 for k in 0..nf {
                     let dpd = left[k] - right[k];
+                    du[k] = v[k];
                     dv[k] = (a * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
-                    diss += damping[k] * v[k] * v[k];
-                    nc += v[k] * (a - slope[k]) * dpd;
                 }
             }
             (Coupling::Work, MassModel::Constant) => {
                 for k in 0..nf {
                     let dpd = left[k] - right[k];
+                    du[k] = v[k];
                     dv[k] = (slope[k] * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
-                    diss += damping[k] * v[k] * v[k];
                 }
             }
             // M u'' = F - beta u' - U' - M' u'^2 / 2
@@ -613,11 +747,10 @@ impl ode::OdeSystem for ChainSystem {
                 let mass_slope = &sc.mass_slope[first..first + nf];
                 for k in 0..nf {
                     let dpd = left[k] - right[k];
+                    du[k] = v[k];
                     let vk = v[k];
                     dv[k] = (a * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
                         / mass[k];
-                    diss += damping[k] * vk * vk;
-                    nc += vk * (a - slope[k]) * dpd;
                 }
             }
             (Coupling::Work, MassModel::Path) => {
@@ -625,20 +758,80 @@ impl ode::OdeSystem for ChainSystem {
                 let mass_slope = &sc.mass_slope[first..first + nf];
                 for k in 0..nf {
                     let dpd = left[k] - right[k];
+                    du[k] = v[k];
                     let vk = v[k];
                     dv[k] =
                         (slope[k] * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
                             / mass[k];
-                    diss += damping[k] * vk * vk;
                 }
             }
         }
         if self.quadratures {
+            // D' = sum beta v^2; N' = sum v (c - dV') dp (paper coupling;
+            // 0 for the work coupling)
+            let c = match m.coupling {
+                Coupling::Paper => Some(m.area),
+                Coupling::Work => None,
+            };
+            let (diss, nc) = ledger_rates(v, damping, slope, left, right, c);
             quad[0] = diss;
             quad[1] = m.drive_power(sc);
             quad[2] = nc;
         } else {
             quad.iter_mut().for_each(|q| *q = 0.0);
         }
+    }
+}
+
+/// Lanes of the ledger's sums (independent partial sums: the additions
+/// pipeline and vectorise instead of waiting on one another).
+const LANES: usize = 8;
+
+/// The ledger's rates `D' = sum beta_k v_k^2` and (with the paper coupling's
+/// factor `c`) `N' = sum v_k (c - dV'_k) (dp_k - dp_{k+1})`, each summed in
+/// [`LANES`] fixed lanes (lane `l` takes the shells `k = l mod LANES`, the
+/// lanes are added pairwise at the end): the same value on every machine,
+/// independent of the vector width the compiler picks.
+#[inline(always)]
+fn ledger_rates(
+    v: &[f64],
+    damping: &[f64],
+    slope: &[f64],
+    left: &[f64],
+    right: &[f64],
+    c: Option<f64>,
+) -> (f64, f64) {
+    let n = v.len();
+    let (damping, slope, left, right) = (&damping[..n], &slope[..n], &left[..n], &right[..n]);
+    let mut d = [0.0f64; LANES];
+    let mut w = [0.0f64; LANES];
+    let a = c.unwrap_or(0.0);
+    let chunks = v
+        .chunks_exact(LANES)
+        .zip(damping.chunks_exact(LANES))
+        .zip(slope.chunks_exact(LANES))
+        .zip(left.chunks_exact(LANES))
+        .zip(right.chunks_exact(LANES));
+    for ((((vs, bs), ss), ls), rs) in chunks {
+        let vs: &[f64; LANES] = vs.try_into().unwrap_or(&[0.0; LANES]);
+        let bs: &[f64; LANES] = bs.try_into().unwrap_or(&[0.0; LANES]);
+        let ss: &[f64; LANES] = ss.try_into().unwrap_or(&[0.0; LANES]);
+        let ls: &[f64; LANES] = ls.try_into().unwrap_or(&[0.0; LANES]);
+        let rs: &[f64; LANES] = rs.try_into().unwrap_or(&[0.0; LANES]);
+        for l in 0..LANES {
+            d[l] += bs[l] * vs[l] * vs[l];
+            w[l] += vs[l] * (a - ss[l]) * (ls[l] - rs[l]);
+        }
+    }
+    let fold = |x: [f64; LANES]| ((x[0] + x[1]) + (x[2] + x[3])) + ((x[4] + x[5]) + (x[6] + x[7]));
+    let mut diss = fold(d);
+    let mut nc = fold(w);
+    for k in n - n % LANES..n {
+        diss += damping[k] * v[k] * v[k];
+        nc += v[k] * (a - slope[k]) * (left[k] - right[k]);
+    }
+    match c {
+        Some(_) => (diss, nc),
+        None => (diss, 0.0),
     }
 }

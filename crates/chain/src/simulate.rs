@@ -179,7 +179,7 @@ struct Recorder<'a> {
 
 impl<'a> Recorder<'a> {
     fn record_state(&mut self, t: f64, y: &[f64]) -> EnergyRecord {
-        self.model.evaluate(t, y, self.dp_in, &mut self.scratch);
+        self.model.evaluate_energy_state(t, y, &mut self.scratch);
         let parts: EnergyParts = self.model.energy(&self.scratch);
         let nq = y.len() - N_QUAD;
         let (d, w, nc) = (y[nq], y[nq + 1], y[nq + 2]);
