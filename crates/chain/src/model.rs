@@ -122,6 +122,14 @@ pub struct Scratch {
     pub mass: Vec<f64>,
     /// M'(u_s) (path mass; 0 otherwise)
     pub mass_slope: Vec<f64>,
+    /// the ledger's per-shell terms `beta v^2` (of the integrated shells)
+    pub ledger_d: Vec<f64>,
+    /// the ledger's per-shell terms `v (A - dV') (dp_left - dp_right)`
+    pub ledger_w: Vec<f64>,
+    /// per integrated shell: its kinetic energy ([`Model::energy`])
+    pub kinetic_terms: Vec<f64>,
+    /// per integrated shell: `U(u) - U(u^0)` ([`Model::energy`])
+    pub shell_terms: Vec<f64>,
     /// d(dV_p)/dt of the prescribed shell (its power on the tube it
     /// compresses is that tube's pressure times this)
     pub prescribed_rate: f64,
@@ -145,6 +153,10 @@ impl Scratch {
             volume: vec![0.0; n + 1],
             mass: vec![0.0; n],
             mass_slope: vec![0.0; n],
+            ledger_d: vec![0.0; n],
+            ledger_w: vec![0.0; n],
+            kinetic_terms: vec![0.0; n],
+            shell_terms: vec![0.0; n],
             prescribed_rate: 0.0,
             drive_x: 0.0,
             drive_p: 0.0,
@@ -609,20 +621,65 @@ impl Model {
         0.5 * m * sc.v[s] * sc.v[s]
     }
 
-    /// Energy of the integrated system (after [`Model::evaluate`]).
-    pub fn energy(&self, sc: &Scratch) -> EnergyParts {
+    /// Energy of the integrated system (after [`Model::evaluate`] or
+    /// [`Model::evaluate_energy_state`]; the scratch's per-shell energy
+    /// buffers are overwritten).
+    ///
+    /// The per-shell terms are computed law group by law group (one
+    /// monomorphic loop each, which vectorises), then summed shell by shell
+    /// in ascending order, as a single loop over the shells would.
+    pub fn energy(&self, sc: &mut Scratch) -> EnergyParts {
         let mut e = EnergyParts::default();
+        let nf = self.layout.n_free();
+        let first = self.layout.first_free;
         // A shell at exactly its initial u adds U(u^0) - U(u^0) = +0 and a
         // tube at exactly V0 adds p_atm (V0 ln 1 + 0) = +0 (the wave's
         // precursor decays to below the rounding of V0 ahead of it): adding
         // +0 leaves a sum as it is (its terms are never -0), so those are
         // skipped, with their logarithms.
-        for &s in &self.layout.free {
-            e.kinetic += self.kinetic(sc, s);
-            let u = sc.u[s];
-            if u != self.u0[s] {
-                e.shell += self.landscapes[s].energy(u) - self.energy0[s];
+        for g in &self.groups {
+            for run in &g.shells {
+                let free = self.free_part(run);
+                let u = &sc.u[free.clone()];
+                let u0 = &self.u0[free.clone()];
+                let e0 = &self.energy0[free.clone()];
+                let out = &mut sc.shell_terms[free.start - first..free.end - first];
+                let len = u.len();
+                let (u0, e0, out) = (&u0[..len], &e0[..len], &mut out[..len]);
+                match g.landscape.law() {
+                    Law::Quartic(q) => {
+                        for k in 0..len {
+                            let x = u[k];
+                            out[k] = if x != u0[k] { q.energy(x) - e0[k] } else { 0.0 };
+                        }
+                    }
+                    _ => {
+                        for k in 0..len {
+                            let x = u[k];
+                            out[k] = if x != u0[k] {
+                                g.landscape.energy(x) - e0[k]
+                            } else {
+                                0.0
+                            };
+                        }
+                    }
+                }
             }
+        }
+        {
+            let v = &sc.v[first..first + nf];
+            let out = &mut sc.kinetic_terms[..nf];
+            let mass = match self.mass_model {
+                MassModel::Constant => &self.mass[first..first + nf],
+                MassModel::Path => &sc.mass[first..first + nf],
+            };
+            for k in 0..nf {
+                out[k] = 0.5 * mass[k] * v[k] * v[k];
+            }
+        }
+        for (&kt, &st) in sc.kinetic_terms[..nf].iter().zip(&sc.shell_terms[..nf]) {
+            e.kinetic += kt;
+            e.shell += st;
         }
         for (tube, kind) in self.layout.tubes.iter().enumerate() {
             let v = sc.volume[tube];
@@ -721,64 +778,119 @@ impl ode::OdeSystem for ChainSystem {
         let right = &sc.dp[first + 1..first + nf + 1];
         let damping = &m.damping[first..first + nf];
         let inv_mass = &m.inv_mass[first..first + nf];
+        let mass = &sc.mass[first..first + nf];
+        let mass_slope = &sc.mass_slope[first..first + nf];
         let dv = &mut dv[..nf];
-        // u' = v and the accelerations: element-wise loops over equal-length
-        // slices (they vectorise); the ledger's sums come after, in one pass
-        match (m.coupling, m.mass_model) {
-            (Coupling::Paper, MassModel::Constant) => {
-                let a = m.area;
-                for k in 0..nf {
-                    let dpd = left[k] - right[k];
-                    du[k] = v[k];
-                    dv[k] = (a * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
-                }
+        let rates = Rates {
+            v,
+            left,
+            right,
+            damping,
+            slope,
+        };
+        let terms = (&mut sc.ledger_d[..nf], &mut sc.ledger_w[..nf]);
+        let quad_on = self.quadratures;
+        // u' = v, the accelerations and (with the ledger) its per-shell
+        // terms: one element-wise loop over equal-length slices per variant
+        // (it vectorises); the terms are summed after, in lanes
+        let a = m.area;
+        match (m.coupling, m.mass_model, quad_on) {
+            (Coupling::Paper, MassModel::Constant, true) => {
+                rates.fill::<true, true>(du, dv, terms, a, |k, dpd, vk| {
+                    (a * dpd - damping[k] * vk - force[k]) * inv_mass[k]
+                })
             }
-            (Coupling::Work, MassModel::Constant) => {
-                for k in 0..nf {
-                    let dpd = left[k] - right[k];
-                    du[k] = v[k];
-                    dv[k] = (slope[k] * dpd - damping[k] * v[k] - force[k]) * inv_mass[k];
+            (Coupling::Paper, MassModel::Constant, false) => {
+                rates.fill::<false, false>(du, dv, terms, a, |k, dpd, vk| {
+                    (a * dpd - damping[k] * vk - force[k]) * inv_mass[k]
+                })
+            }
+            (Coupling::Work, MassModel::Constant, q) => {
+                let law = |k: usize, dpd: f64, vk: f64| {
+                    (slope[k] * dpd - damping[k] * vk - force[k]) * inv_mass[k]
+                };
+                if q {
+                    rates.fill::<true, false>(du, dv, terms, a, law)
+                } else {
+                    rates.fill::<false, false>(du, dv, terms, a, law)
                 }
             }
             // M u'' = F - beta u' - U' - M' u'^2 / 2
-            (Coupling::Paper, MassModel::Path) => {
-                let a = m.area;
-                let mass = &sc.mass[first..first + nf];
-                let mass_slope = &sc.mass_slope[first..first + nf];
-                for k in 0..nf {
-                    let dpd = left[k] - right[k];
-                    du[k] = v[k];
-                    let vk = v[k];
-                    dv[k] = (a * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
-                        / mass[k];
+            (Coupling::Paper, MassModel::Path, q) => {
+                let law = |k: usize, dpd: f64, vk: f64| {
+                    (a * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k]) / mass[k]
+                };
+                if q {
+                    rates.fill::<true, true>(du, dv, terms, a, law)
+                } else {
+                    rates.fill::<false, false>(du, dv, terms, a, law)
                 }
             }
-            (Coupling::Work, MassModel::Path) => {
-                let mass = &sc.mass[first..first + nf];
-                let mass_slope = &sc.mass_slope[first..first + nf];
-                for k in 0..nf {
-                    let dpd = left[k] - right[k];
-                    du[k] = v[k];
-                    let vk = v[k];
-                    dv[k] =
-                        (slope[k] * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
-                            / mass[k];
+            (Coupling::Work, MassModel::Path, q) => {
+                let law = |k: usize, dpd: f64, vk: f64| {
+                    (slope[k] * dpd - (damping[k] + 0.5 * mass_slope[k] * vk) * vk - force[k])
+                        / mass[k]
+                };
+                if q {
+                    rates.fill::<true, false>(du, dv, terms, a, law)
+                } else {
+                    rates.fill::<false, false>(du, dv, terms, a, law)
                 }
             }
         }
-        if self.quadratures {
-            // D' = sum beta v^2; N' = sum v (c - dV') dp (paper coupling;
+        if quad_on {
+            // D' = sum beta v^2; N' = sum v (A - dV') dp (paper coupling;
             // 0 for the work coupling)
-            let c = match m.coupling {
-                Coupling::Paper => Some(m.area),
-                Coupling::Work => None,
-            };
-            let (diss, nc) = ledger_rates(v, damping, slope, left, right, c);
-            quad[0] = diss;
+            quad[0] = lane_sum(&sc.ledger_d[..nf]);
             quad[1] = m.drive_power(sc);
-            quad[2] = nc;
+            quad[2] = match m.coupling {
+                Coupling::Paper => lane_sum(&sc.ledger_w[..nf]),
+                Coupling::Work => 0.0,
+            };
         } else {
             quad.iter_mut().for_each(|q| *q = 0.0);
+        }
+    }
+}
+
+/// The integrated shells' slices that enter `u'`, `v'` and the ledger.
+struct Rates<'a> {
+    v: &'a [f64],
+    left: &'a [f64],
+    right: &'a [f64],
+    damping: &'a [f64],
+    slope: &'a [f64],
+}
+
+impl Rates<'_> {
+    /// `du = v`, `dv[k] = accel(k, dp_k - dp_{k+1}, v_k)` and, with `QUAD`,
+    /// the ledger's terms `beta_k v_k^2` (into `terms.0`) and, with `NC`,
+    /// `v_k (c - dV'_k) (dp_k - dp_{k+1})` (into `terms.1`).
+    #[inline(always)]
+    fn fill<const QUAD: bool, const NC: bool>(
+        &self,
+        du: &mut [f64],
+        dv: &mut [f64],
+        terms: (&mut [f64], &mut [f64]),
+        c: f64,
+        accel: impl Fn(usize, f64, f64) -> f64,
+    ) {
+        let n = self.v.len();
+        let (v, left, right) = (self.v, &self.left[..n], &self.right[..n]);
+        let (damping, slope) = (&self.damping[..n], &self.slope[..n]);
+        let (du, dv) = (&mut du[..n], &mut dv[..n]);
+        let (td, tw) = (&mut terms.0[..n], &mut terms.1[..n]);
+        for k in 0..n {
+            let vk = v[k];
+            let dpd = left[k] - right[k];
+            du[k] = vk;
+            dv[k] = accel(k, dpd, vk);
+            if QUAD {
+                td[k] = damping[k] * vk * vk;
+                if NC {
+                    tw[k] = vk * (c - slope[k]) * dpd;
+                }
+            }
         }
     }
 }
@@ -787,51 +899,23 @@ impl ode::OdeSystem for ChainSystem {
 /// pipeline and vectorise instead of waiting on one another).
 const LANES: usize = 8;
 
-/// The ledger's rates `D' = sum beta_k v_k^2` and (with the paper coupling's
-/// factor `c`) `N' = sum v_k (c - dV'_k) (dp_k - dp_{k+1})`, each summed in
-/// [`LANES`] fixed lanes (lane `l` takes the shells `k = l mod LANES`, the
-/// lanes are added pairwise at the end): the same value on every machine,
+/// `sum x_k` in [`LANES`] fixed lanes (lane `l` takes the terms
+/// `k = l mod LANES` of the whole chunks, the lanes are added pairwise, then
+/// the remaining terms in order): the same value on every machine,
 /// independent of the vector width the compiler picks.
 #[inline(always)]
-fn ledger_rates(
-    v: &[f64],
-    damping: &[f64],
-    slope: &[f64],
-    left: &[f64],
-    right: &[f64],
-    c: Option<f64>,
-) -> (f64, f64) {
-    let n = v.len();
-    let (damping, slope, left, right) = (&damping[..n], &slope[..n], &left[..n], &right[..n]);
-    let mut d = [0.0f64; LANES];
-    let mut w = [0.0f64; LANES];
-    let a = c.unwrap_or(0.0);
-    let chunks = v
-        .chunks_exact(LANES)
-        .zip(damping.chunks_exact(LANES))
-        .zip(slope.chunks_exact(LANES))
-        .zip(left.chunks_exact(LANES))
-        .zip(right.chunks_exact(LANES));
-    for ((((vs, bs), ss), ls), rs) in chunks {
-        let vs: &[f64; LANES] = vs.try_into().unwrap_or(&[0.0; LANES]);
-        let bs: &[f64; LANES] = bs.try_into().unwrap_or(&[0.0; LANES]);
-        let ss: &[f64; LANES] = ss.try_into().unwrap_or(&[0.0; LANES]);
-        let ls: &[f64; LANES] = ls.try_into().unwrap_or(&[0.0; LANES]);
-        let rs: &[f64; LANES] = rs.try_into().unwrap_or(&[0.0; LANES]);
-        for l in 0..LANES {
-            d[l] += bs[l] * vs[l] * vs[l];
-            w[l] += vs[l] * (a - ss[l]) * (ls[l] - rs[l]);
+fn lane_sum(x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; LANES];
+    let chunks = x.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (a, &t) in acc.iter_mut().zip(c) {
+            *a += t;
         }
     }
-    let fold = |x: [f64; LANES]| ((x[0] + x[1]) + (x[2] + x[3])) + ((x[4] + x[5]) + (x[6] + x[7]));
-    let mut diss = fold(d);
-    let mut nc = fold(w);
-    for k in n - n % LANES..n {
-        diss += damping[k] * v[k] * v[k];
-        nc += v[k] * (a - slope[k]) * (left[k] - right[k]);
+    let mut s = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+    for &t in rest {
+        s += t;
     }
-    match c {
-        Some(_) => (diss, nc),
-        None => (diss, 0.0),
-    }
+    s
 }

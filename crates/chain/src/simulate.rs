@@ -180,7 +180,7 @@ struct Recorder<'a> {
 impl<'a> Recorder<'a> {
     fn record_state(&mut self, t: f64, y: &[f64]) -> EnergyRecord {
         self.model.evaluate_energy_state(t, y, &mut self.scratch);
-        let parts: EnergyParts = self.model.energy(&self.scratch);
+        let parts: EnergyParts = self.model.energy(&mut self.scratch);
         let nq = y.len() - N_QUAD;
         let (d, w, nc) = (y[nq], y[nq + 1], y[nq + 2]);
         let total = parts.total();
@@ -228,7 +228,7 @@ impl<'a> Recorder<'a> {
     fn take_snapshot(&mut self, t: f64, y: &[f64]) {
         let m = self.model;
         m.evaluate(t, y, self.dp_in, &mut self.scratch);
-        let parts = m.energy(&self.scratch);
+        let parts = m.energy(&mut self.scratch);
         let s0 = m.layout.first_free.min(m.n() - 1);
         let a_ref = m.landscapes[s0].swept_volume_slope(m.u0[s0]);
         let factor = match m.coupling {
