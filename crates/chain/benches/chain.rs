@@ -18,14 +18,21 @@
 //!   shell, as with a tunable one; the ratio to the homogeneous case is the
 //!   cost of the second law group (issue 24: within 10 %).
 //!
+//! * `peer_n500` / `peer_n10` (issue 22): the cases of the Fortran DOP853
+//!   peer (`scripts/peer/compare_fortran.py`): the quartic ks = 247.7 N/m,
+//!   h = 15 mm, a = 1.101e-3 m^2; N = 500, beta = 0, t in [0, 1.5 s] and
+//!   N = 10, beta = 2.5 kg/s, t in [0, 1 s]; rtol 1e-9, atol 1e-12, arrival
+//!   events on, with the energy ledger (the CLI's default) and without
+//!   (`_no_energy`).
+//!
 //! The same problems are solved with scipy by
 //! `scripts/peer/compare_scipy.py`, which prints the side-by-side figures.
-//! Energy tracking is off here, as in the scipy peer.
+//! Energy tracking is off here (but in `peer_*`), as in the scipy peer.
 
 use chain::testing::{published, standin_quartic};
 use chain::{simulate, Direction, MassModel, Scenario};
 use criterion::{criterion_group, criterion_main, Criterion};
-use landscape::{Interpolation, Landscape};
+use landscape::{Interpolation, Landscape, Law, Quartic};
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -48,6 +55,31 @@ fn table_with_constant_mass() -> Arc<Landscape> {
         Ok(l) => Arc::new(l),
         Err(e) => panic!("table: {e}"),
     }
+}
+
+/// The Fortran peer's quartic (issue 22).
+fn peer_quartic() -> Arc<Landscape> {
+    let q = Quartic {
+        ks: 247.7,
+        h: 0.015,
+        a: 1.101e-3,
+    };
+    match Landscape::new(Law::Quartic(q), "quartic:ks=247.7N/m,h=15mm,a=1.101e-3m2") {
+        Ok(l) => Arc::new(l),
+        Err(e) => panic!("peer quartic: {e}"),
+    }
+}
+
+/// The peer's case: `n` shells, damping `beta`, t in [0, `t_end`], with or
+/// without the energy ledger.
+fn peer_case(n: usize, beta: f64, t_end: f64, energy: bool) -> Scenario {
+    let mut sc = published(n, peer_quartic(), Direction::Forward);
+    for s in &mut sc.shells {
+        s.damping = beta;
+    }
+    sc.solver.t_end = t_end;
+    sc.solver.energy = energy;
+    sc
 }
 
 fn n500(land: Arc<Landscape>) -> Scenario {
@@ -84,6 +116,18 @@ fn benches(c: &mut Criterion) {
     g.bench_function("n500_table_path_mass", |b| {
         b.iter(|| simulate(black_box(&pm)))
     });
+    g.sample_size(20);
+    for (name, n, beta, t_end) in [("peer_n10", 10, 2.5, 1.0), ("peer_n500", 500, 0.0, 1.5)] {
+        for energy in [true, false] {
+            let sc = peer_case(n, beta, t_end, energy);
+            let label = if energy {
+                name.to_string()
+            } else {
+                format!("{name}_no_energy")
+            };
+            g.bench_function(label, |b| b.iter(|| simulate(black_box(&sc))));
+        }
+    }
     g.finish();
 }
 

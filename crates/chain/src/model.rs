@@ -344,7 +344,24 @@ impl Model {
     /// index of a collapsed tube, if any.
     #[inline]
     pub fn evaluate(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
-        self.evaluate_impl::<true>(t, y, dp_in, sc)
+        self.evaluate_impl::<true, true>(t, y, dp_in, sc)
+    }
+
+    /// [`Model::evaluate`] for the right-hand side: the integrated shells'
+    /// `u`, `v` are read from `y` and copied into the scratch only where
+    /// something after the force loop reads them there (the path mass, a
+    /// drive table, a pressure drive's power); the forces, volumes and
+    /// pressures are the same bit for bit.
+    #[inline]
+    pub fn evaluate_rhs(&self, t: f64, y: &[f64], dp_in: f64, sc: &mut Scratch) -> Option<usize> {
+        let needs_state = self.mass_model == MassModel::Path
+            || self.drive_table.is_some()
+            || matches!(self.excitation, Excitation::Pressure { .. });
+        if needs_state {
+            self.evaluate_impl::<true, true>(t, y, dp_in, sc)
+        } else {
+            self.evaluate_impl::<true, false>(t, y, dp_in, sc)
+        }
     }
 
     /// What [`Model::energy`] needs of [`Model::evaluate`]: every shell's
@@ -354,11 +371,11 @@ impl Model {
     /// buffers are left stale.
     #[inline]
     pub fn evaluate_energy_state(&self, t: f64, y: &[f64], sc: &mut Scratch) {
-        let _ = self.evaluate_impl::<false>(t, y, 0.0, sc);
+        let _ = self.evaluate_impl::<false, true>(t, y, 0.0, sc);
     }
 
     #[inline(always)]
-    fn evaluate_impl<const FORCES: bool>(
+    fn evaluate_impl<const FORCES: bool, const STATE: bool>(
         &self,
         t: f64,
         y: &[f64],
@@ -381,7 +398,7 @@ impl Model {
                             dv: q.a * u,
                             dv_slope: q.a,
                         };
-                        self.fill(free, y, sc, law);
+                        self.fill::<STATE, _>(free, y, sc, law);
                         if let Some(p) = prescribed {
                             self.fill_one(p, sc, law);
                         }
@@ -408,14 +425,14 @@ impl Model {
                                 dv_slope,
                             }
                         };
-                        self.fill(free, y, sc, law);
+                        self.fill::<STATE, _>(free, y, sc, law);
                         if let Some(p) = prescribed {
                             self.fill_one(p, sc, law);
                         }
                     }
                     _ => {
                         let law = |u: f64| g.landscape.force_volume(u);
-                        self.fill(free, y, sc, law);
+                        self.fill::<STATE, _>(free, y, sc, law);
                         if let Some(p) = prescribed {
                             self.fill_one(p, sc, law);
                         }
@@ -481,12 +498,12 @@ impl Model {
     }
 
     /// The shells' part of [`Model::evaluate`] for the consecutive
-    /// integrated shells `run` of one law `law(u)`: `u`, `v` from `y` into
-    /// the scratch and `U'`, `dV`, `dV'` (monomorphised, over contiguous
-    /// slices: no per-shell dispatch or bounds checks, the copies ride along
-    /// in the same loop).
+    /// integrated shells `run` of one law `law(u)`: `U'`, `dV`, `dV'` from
+    /// the `u` in `y` and, with `STATE`, `u`, `v` from `y` into the scratch
+    /// (monomorphised, over contiguous slices: no per-shell dispatch or
+    /// bounds checks, the copies ride along in the same loop).
     #[inline(always)]
-    fn fill<F: Fn(f64) -> ForceVolume>(
+    fn fill<const STATE: bool, F: Fn(f64) -> ForceVolume>(
         &self,
         run: std::ops::Range<usize>,
         y: &[f64],
@@ -516,8 +533,10 @@ impl Model {
         let u = &mut u[..len];
         for i in 0..len {
             let uu = yu[i];
-            u[i] = uu;
-            v[i] = yv[i];
+            if STATE {
+                u[i] = uu;
+                v[i] = yv[i];
+            }
             let fv = law(uu);
             force[i] = fv.force;
             dv[i] = fv.dv - dv0[i];
@@ -758,7 +777,7 @@ impl ode::OdeSystem for ChainSystem {
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let m = &*self.model;
         let sc = &mut self.scratch;
-        if let Some(tube) = m.evaluate(t, y, self.dp_in, sc) {
+        if let Some(tube) = m.evaluate_rhs(t, y, self.dp_in, sc) {
             if self.collapsed.is_none() {
                 self.collapsed = Some((tube, t));
             }
