@@ -186,7 +186,8 @@ impl Workspace {
         sys.rhs(t + h, ytmp, &mut k[11]);
     }
 
-    /// `y_new = y + h Σ b_i k_i` and Hairer's error measure over the first `nc` components.
+    /// `y_new = y + h Σ b_i k_i` and Hairer's error measure over the first `nc` components,
+    /// and whether every component of `y_new` is finite (checked in the same pass).
     fn solution_and_error(
         &mut self,
         y: &[f64],
@@ -194,7 +195,7 @@ impl Workspace {
         rtol: f64,
         atol: Atol<'_>,
         nc: usize,
-    ) -> f64 {
+    ) -> (f64, bool) {
         match atol {
             Atol::Scalar(a) => self.solution_and_error_with::<false>(y, h, rtol, a, &[], nc),
             Atol::Vector(v) => self.solution_and_error_with::<true>(y, h, rtol, 0.0, v, nc),
@@ -217,7 +218,7 @@ impl Workspace {
         atol_s: f64,
         atol_v: &[f64],
         nc: usize,
-    ) -> f64 {
+    ) -> (f64, bool) {
         const BLOCK: usize = 16;
         let n = y.len();
         let k = &self.k;
@@ -229,6 +230,9 @@ impl Workspace {
         let mut err3 = 0.0;
         let mut sq3 = [0.0; BLOCK];
         let mut sq5 = [0.0; BLOCK];
+        // `y_new * 0` is ±0 for a finite value and NaN otherwise (see `all_finite`): summed
+        // per block slot, they are finite exactly when every `y_new` is
+        let mut fin = [0.0; BLOCK];
         let mut start = 0;
         while start < nc {
             let len = BLOCK.min(nc - start);
@@ -244,6 +248,7 @@ impl Workspace {
             let (k10, k11) = (&k10[r.clone()], &k11[r.clone()]);
             let av = if VECTOR { &atol_v[r] } else { atol_v };
             let (sq3, sq5) = (&mut sq3[..len], &mut sq5[..len]);
+            let fin = &mut fin[..len];
             for j in 0..len {
                 let b = B[0] * k0[j]
                     + B[5] * k5[j]
@@ -255,6 +260,7 @@ impl Workspace {
                     + B[11] * k11[j];
                 let ynj = y[j] + h * b;
                 yn[j] = ynj;
+                fin[j] += ynj * 0.0;
                 let a = if VECTOR { av[j] } else { atol_s };
                 let sk = a + rtol * y[j].abs().max(ynj.abs());
                 let e3 = b - BHH[0] * k0[j] - BHH[1] * k8[j] - BHH[2] * k11[j];
@@ -297,7 +303,8 @@ impl Workspace {
                 + B[11] * k11[j];
             yn[j] = y[j] + h * b;
         }
-        controller::combine_error(h, err5, err3, nc)
+        let finite = fin.iter().all(|f| f.is_finite()) && all_finite(yn);
+        (controller::combine_error(h, err5, err3, nc), finite)
     }
 }
 
@@ -477,7 +484,6 @@ impl Dop853 {
             ));
         }
         let ws = &mut self.ws;
-        let n = self.dim;
         let h = (t_end - t0) / n_steps as f64;
         sys.rhs(t0, y, &mut ws.k[0]);
         st.rhs_evaluations += 1;
@@ -486,9 +492,9 @@ impl Dop853 {
             let t = t0 + step as f64 * h;
             ws.stages(sys, t, y, h);
             st.rhs_evaluations += 11;
-            // nc = 0: only the solution, no error measure
-            let _ = ws.solution_and_error(y, h, 0.0, atol, 0);
-            if !all_finite(&ws.y_new[..n]) {
+            // nc = 0: only the solution (and its finiteness), no error measure
+            let (_, finite) = ws.solution_and_error(y, h, 0.0, atol, 0);
+            if !finite {
                 return Err(OdeError::NonFinite { t });
             }
             y.copy_from_slice(&ws.y_new);
@@ -634,8 +640,8 @@ impl Dop853 {
             attempted += 1;
             ws.stages(sys, t, y, h);
             st.rhs_evaluations += 11;
-            let err = ws.solution_and_error(y, h, opts.rtol, atol, nc);
-            let mut finite = err.is_finite() && all_finite(&ws.y_new);
+            let (err, y_finite) = ws.solution_and_error(y, h, opts.rtol, atol, nc);
+            let mut finite = err.is_finite() && y_finite;
             let mut decision = Decision::Reject { h_new: h };
             if finite {
                 decision = ctrl.decide(err, h);
