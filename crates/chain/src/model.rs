@@ -43,6 +43,9 @@ pub struct Model {
     pub damping: Vec<f64>,
     /// per shell, 1/kg
     pub inv_mass: Vec<f64>,
+    /// no integrated shell is damped (the ledger's `D' = sum beta v^2` is
+    /// then 0, and the right-hand side does not sum it)
+    pub undamped: bool,
     /// the distinct laws (by instance) and the shells that use each: the
     /// right-hand side runs one monomorphic loop per group, so one special
     /// shell (a tunable one) does not send the whole array down a
@@ -187,6 +190,7 @@ impl Model {
     pub fn new(sc: &Scenario) -> Self {
         let n = sc.shells.len();
         let layout = Layout::new(n, sc.direction, &sc.excitation, sc.outlet);
+        let undamped = layout.free.iter().all(|&s| sc.shells[s].damping == 0.0);
         let landscapes: Vec<Arc<Landscape>> =
             sc.shells.iter().map(|s| s.landscape.clone()).collect();
         let u0: Vec<f64> = landscapes
@@ -210,6 +214,7 @@ impl Model {
             layout,
             groups: law_groups(&landscapes),
             inv_mass: sc.shells.iter().map(|s| 1.0 / s.mass).collect(),
+            undamped,
             mass: sc.shells.iter().map(|s| s.mass).collect(),
             damping: sc.shells.iter().map(|s| s.damping).collect(),
             landscapes,
@@ -815,9 +820,14 @@ impl ode::OdeSystem for ChainSystem {
         let a = m.area;
         match (m.coupling, m.mass_model, quad_on) {
             (Coupling::Paper, MassModel::Constant, true) => {
-                rates.fill::<true, true>(du, dv, terms, a, |k, dpd, vk| {
+                let law = |k: usize, dpd: f64, vk: f64| {
                     (a * dpd - damping[k] * vk - force[k]) * inv_mass[k]
-                })
+                };
+                if m.undamped {
+                    rates.fill::<false, true>(du, dv, terms, a, law)
+                } else {
+                    rates.fill::<true, true>(du, dv, terms, a, law)
+                }
             }
             (Coupling::Paper, MassModel::Constant, false) => {
                 rates.fill::<false, false>(du, dv, terms, a, |k, dpd, vk| {
@@ -860,7 +870,17 @@ impl ode::OdeSystem for ChainSystem {
         if quad_on {
             // D' = sum beta v^2; N' = sum v (A - dV') dp (paper coupling;
             // 0 for the work coupling)
-            quad[0] = lane_sum(&sc.ledger_d[..nf]);
+            // (undamped: every term is beta v^2 = +0 for finite v, and a
+            // non-finite v makes v' non-finite as well, so the step is
+            // rejected whatever D' is)
+            quad[0] = if m.undamped
+                && m.mass_model == MassModel::Constant
+                && m.coupling == Coupling::Paper
+            {
+                0.0
+            } else {
+                lane_sum(&sc.ledger_d[..nf])
+            };
             quad[1] = m.drive_power(sc);
             quad[2] = match m.coupling {
                 Coupling::Paper => lane_sum(&sc.ledger_w[..nf]),
@@ -882,11 +902,11 @@ struct Rates<'a> {
 }
 
 impl Rates<'_> {
-    /// `du = v`, `dv[k] = accel(k, dp_k - dp_{k+1}, v_k)` and, with `QUAD`,
-    /// the ledger's terms `beta_k v_k^2` (into `terms.0`) and, with `NC`,
+    /// `du = v`, `dv[k] = accel(k, dp_k - dp_{k+1}, v_k)` and the ledger's
+    /// terms: with `DAMPED` `beta_k v_k^2` (into `terms.0`), with `NC`
     /// `v_k (c - dV'_k) (dp_k - dp_{k+1})` (into `terms.1`).
     #[inline(always)]
-    fn fill<const QUAD: bool, const NC: bool>(
+    fn fill<const DAMPED: bool, const NC: bool>(
         &self,
         du: &mut [f64],
         dv: &mut [f64],
@@ -904,11 +924,11 @@ impl Rates<'_> {
             let dpd = left[k] - right[k];
             du[k] = vk;
             dv[k] = accel(k, dpd, vk);
-            if QUAD {
+            if DAMPED {
                 td[k] = damping[k] * vk * vk;
-                if NC {
-                    tw[k] = vk * (c - slope[k]) * dpd;
-                }
+            }
+            if NC {
+                tw[k] = vk * (c - slope[k]) * dpd;
             }
         }
     }
