@@ -162,7 +162,7 @@ fn write_out(r: &ChainResult, dir: &std::path::Path, name: &str) -> Result<()> {
     let note = figures::stand_in_note(r);
     if let Some(w) = figures::chain::waterfall(
         r,
-        &format!("{name}: u_j(t)/H{note}"),
+        &format!("{name}: u_j(t)/H, {}{note}", r.landscapes.join(" + ")),
         &figures::chain::special_shells(r),
     ) {
         plot::render_waterfall(&w, &dir.join("waterfall"))?;

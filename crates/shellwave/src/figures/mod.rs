@@ -259,7 +259,11 @@ pub fn make(name: &str, out: &Path, detail: Detail) -> Result<Made> {
             ];
             let results = run_scenarios(&names, out)?;
             for (name, r) in names.iter().zip(&results) {
-                let title = format!("{name}: pole displacement u_j(t)/H{}", stand_in_note(r));
+                let title = format!(
+                    "{name}: pole displacement u_j(t)/H, {}{}",
+                    r.landscapes.join(" + "),
+                    stand_in_note(r)
+                );
                 if let Some(w) = chain::waterfall(r, &title, &chain::special_shells(r)) {
                     made.draw_waterfall(&w, &out.join(format!("fig8-{name}")))?;
                 }
