@@ -196,8 +196,11 @@ pub struct ScenarioFile {
 impl ScenarioFile {
     /// Parse TOML text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
-        let mut f: ScenarioFile =
-            toml::from_str(text).with_context(|| format!("scenario {origin}"))?;
+        let mut f: ScenarioFile = toml::from_str(text).map_err(|e| {
+            let msg = e.to_string();
+            let hint = unknown_key_hint(&msg).unwrap_or_default();
+            anyhow!("scenario {origin}: {}{hint}", msg.trim_end())
+        })?;
         f.origin = origin.to_string();
         Ok(f)
     }
@@ -861,5 +864,68 @@ mod tests {
         }
         let e = ScenarioFile::parse("[array]\nnn = 3\n", "t.toml").unwrap_err();
         assert!(format!("{e:#}").contains("nn"), "{e:#}");
+    }
+}
+
+/// For TOML's "unknown field `X`, expected one of `a`, `b`, ..." the
+/// nearest known key, as "\n(did you mean `b`?)", when one is close (at
+/// most a third of its letters edited).
+fn unknown_key_hint(msg: &str) -> Option<String> {
+    let rest = msg.split("unknown field `").nth(1)?;
+    let (key, rest) = rest.split_once('`')?;
+    let known = rest.split("expected one of ").nth(1)?;
+    let names: Vec<&str> = known
+        .split(',')
+        .filter_map(|n| n.trim().trim_matches('`').split('`').next())
+        .filter(|n| !n.is_empty())
+        .collect();
+    let (best, d) = names
+        .iter()
+        .map(|n| (*n, edit_distance(key, n)))
+        .min_by_key(|(_, d)| *d)?;
+    (d <= best.len().max(key.len()).div_ceil(3)).then(|| format!("\n(did you mean `{best}`?)"))
+}
+
+/// Levenshtein distance between two short strings.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut prev = row[0];
+        row[0] = i;
+        for j in 1..=b.len() {
+            let cur = row[j];
+            row[j] = if a[i - 1] == b[j - 1] {
+                prev
+            } else {
+                1 + prev.min(row[j]).min(row[j - 1])
+            };
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod key_hint_tests {
+    use super::*;
+
+    #[test]
+    fn an_unknown_key_gets_the_nearest_known_one() {
+        let e = ScenarioFile::parse("[array]\ncouplng = \"work\"\n", "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("did you mean `coupling`?"), "{e}");
+        let e = ScenarioFile::parse("[drive]\ntabel = \"none\"\n", "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("did you mean `table`?"), "{e}");
+        // nothing near: no guess
+        let e = ScenarioFile::parse("[array]\nzzzzzzzzzz = 1\n", "t")
+            .unwrap_err()
+            .to_string();
+        assert!(!e.contains("did you mean"), "{e}");
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 }
