@@ -137,10 +137,12 @@ pub struct Scratch {
     /// compresses is that tube's pressure times this)
     pub prescribed_rate: f64,
     /// with a drive table: the driven shell's swept volume X at the last
-    /// evaluation (the next solve's start) and the pressure it saw
+    /// evaluation (the next solve's start)
     pub drive_x: f64,
-    /// the compressed tube's pressure at the last drive-table solve, Pa
-    pub drive_p: f64,
+    /// the largest excursion of the compressed tube's pressure beyond the
+    /// drive table's pressure range over the evaluations (Pa; 0: inside),
+    /// where the table was extrapolated linearly
+    pub drive_outside_pa: f64,
 }
 
 impl Scratch {
@@ -162,7 +164,7 @@ impl Scratch {
             shell_terms: vec![0.0; n],
             prescribed_rate: 0.0,
             drive_x: 0.0,
-            drive_p: 0.0,
+            drive_outside_pa: 0.0,
         }
     }
 }
@@ -328,7 +330,8 @@ impl Model {
             }
         }
         sc.drive_x = x;
-        sc.drive_p = dp;
+        let (p_lo, p_hi) = table.pressure_range();
+        sc.drive_outside_pa = sc.drive_outside_pa.max((p_lo - dp).max(dp - p_hi));
         // dX/dt = (X_s s' + X_p p' rest') / (1 + X_p p')
         let x_dot = (vol.d_travel * s_dot + vol.d_pressure * slope * rest_rate)
             / (1.0 + vol.d_pressure * slope);

@@ -180,6 +180,9 @@ pub struct ChainResult {
     pub snapshots: Vec<Snapshot>,
     /// largest excursion outside a landscape table, m
     pub max_outside_table_m: f64,
+    /// largest excursion of the driven shell's tube pressure beyond its
+    /// drive table's pressure range (Pa; 0: inside, or no drive table)
+    pub max_outside_drive_pa: f64,
     /// work counts
     pub stats: Stats,
     /// end time

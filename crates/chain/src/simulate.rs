@@ -171,6 +171,9 @@ struct Recorder<'a> {
     buf: Vec<f64>,
     arrivals: Vec<Option<f64>>,
     max_outside: f64,
+    /// the driven shell's tube pressure beyond its drive table's range
+    /// (Pa), from the right-hand side's evaluations
+    max_outside_drive_pa: f64,
     nonfinite_event: bool,
     snapshot_times: Vec<f64>,
     next_snapshot: usize,
@@ -411,6 +414,7 @@ pub fn simulate(sc: &Scenario) -> Result<ChainResult, ChainError> {
         buf: vec![0.0; dim],
         arrivals: vec![None; n],
         max_outside: 0.0,
+        max_outside_drive_pa: 0.0,
         nonfinite_event: false,
         snapshot_times: {
             let mut t: Vec<f64> = sc
@@ -465,6 +469,7 @@ pub fn simulate(sc: &Scenario) -> Result<ChainResult, ChainError> {
     let wall_s = started.elapsed().as_secs_f64();
     let st = solver.stats();
 
+    rec.max_outside_drive_pa = system.scratch.drive_outside_pa;
     Ok(finish(sc, &model, &y, rec, wall_s, st))
 }
 
@@ -569,6 +574,13 @@ fn finish(
             rec.max_outside * 1e3
         ));
     }
+    if rec.max_outside_drive_pa > 0.0 {
+        warnings.push(format!(
+            "the driven shell's tube pressure left its drive table's range by up to {:.0} Pa: \
+             the table was extrapolated linearly there",
+            rec.max_outside_drive_pa
+        ));
+    }
     if arrived_in_order < n {
         let stopped = arrived_in_order; // shells that arrived in order
         warnings.push(format!(
@@ -617,6 +629,7 @@ fn finish(
         series,
         snapshots: std::mem::take(&mut rec.snapshots),
         max_outside_table_m: rec.max_outside,
+        max_outside_drive_pa: rec.max_outside_drive_pa,
         stats: Stats {
             rhs_evaluations: st.rhs_evaluations,
             accepted_steps: st.accepted_steps,

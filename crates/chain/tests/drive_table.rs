@@ -9,12 +9,17 @@ use landscape::DriveTable;
 use std::sync::Arc;
 
 /// A drive table on the stand-in's travel `2 H` with `X = a s - c p s / (2 H)`
-/// (`c = 0`: the 1-DOF shell's `dV = a u`).
+/// (`c = 0`: the 1-DOF shell's `dV = a u`), at pressures -4 to 12 kPa.
 fn table(c: f64) -> Arc<DriveTable> {
+    table_over(c, 4000.0)
+}
+
+/// The same at the pressures `-dp, 0, dp, 2 dp, 3 dp`.
+fn table_over(c: f64, dp: f64) -> Arc<DriveTable> {
     let (a, h) = (1.1e-3, 0.015);
     let mut text = String::from("s_m,p_Pa,dV_m3\n");
     for k in 0..5 {
-        let p = 4000.0 * k as f64 - 4000.0;
+        let p = dp * k as f64 - dp;
         for i in 0..=40 {
             let s = 2.0 * h * i as f64 / 40.0;
             text.push_str(&format!(
@@ -86,4 +91,32 @@ fn a_drive_table_without_the_tanh_drive_is_refused() {
     sc.drive_table = Some(table(0.0));
     let e = simulate(&sc).unwrap_err().to_string();
     assert!(e.contains("drive table"), "{e}");
+}
+
+/// A tube pressure beyond the table's pressures is reported (the table is
+/// extrapolated there), and one inside is not.
+#[test]
+fn a_pressure_beyond_the_drive_table_is_reported() {
+    let mut sc = published(4, standin_quartic(), Direction::Forward);
+    sc.coupling = Coupling::Work;
+    sc.solver.t_end = 0.3;
+    sc.drive_table = Some(table_over(0.0, 1e5));
+    let inside = simulate(&sc).unwrap();
+    assert_eq!(inside.max_outside_drive_pa, 0.0);
+    assert!(!inside.warnings.iter().any(|w| w.contains("drive table")));
+    sc.drive_table = Some(table_over(0.0, 100.0));
+    let outside = simulate(&sc).unwrap();
+    assert!(outside.max_outside_drive_pa > 0.0);
+    assert!(
+        outside
+            .warnings
+            .iter()
+            .any(|w| w.contains("left its drive table's range")),
+        "{:?}",
+        outside.warnings
+    );
+    // a pressure-blind table extrapolates exactly: the motion is the same
+    for (a, b) in inside.final_u_m.iter().zip(&outside.final_u_m) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
 }

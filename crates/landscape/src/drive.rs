@@ -39,7 +39,7 @@
 //! Beyond the pressure range `X` continues linearly with its slope at the
 //! end: an extrapolation the chain reports (`max_outside_drive_pa`).
 
-use crate::table::pchip;
+use crate::table::{comment_or_blank, pchip};
 use crate::LandscapeError;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -128,16 +128,10 @@ impl DriveTable {
         let mut records: Vec<(usize, f64, f64, f64)> = Vec::new();
         let mut cols = (0, 0, 0);
         for (i, line) in text.lines().enumerate() {
+            if comment_or_blank(line, &mut metadata) {
+                continue;
+            }
             let t = line.trim();
-            if let Some(c) = t.strip_prefix('#') {
-                if let Some((k, v)) = c.split_once(':') {
-                    metadata.insert(k.trim().to_string(), v.trim().to_string());
-                }
-                continue;
-            }
-            if t.is_empty() {
-                continue;
-            }
             let fields: Vec<&str> = t.split(',').map(str::trim).collect();
             match &header {
                 None => {

@@ -115,14 +115,7 @@ impl TableData {
         let mut body = String::new();
         let mut line_of_record = Vec::new();
         for (i, line) in text.lines().enumerate() {
-            let t = line.trim();
-            if let Some(c) = t.strip_prefix('#') {
-                if let Some((k, v)) = c.split_once(':') {
-                    metadata.insert(k.trim().to_string(), v.trim().to_string());
-                }
-                continue;
-            }
-            if t.is_empty() {
+            if comment_or_blank(line, &mut metadata) {
                 continue;
             }
             body.push_str(line);
@@ -248,6 +241,19 @@ impl TableData {
         }
         s
     }
+}
+
+/// Whether `line` is a comment or blank (a CSV of this crate skips it); a
+/// comment `# key: value` goes into `metadata`.
+pub(crate) fn comment_or_blank(line: &str, metadata: &mut BTreeMap<String, String>) -> bool {
+    let t = line.trim();
+    if let Some(c) = t.strip_prefix('#') {
+        if let Some((k, v)) = c.split_once(':') {
+            metadata.insert(k.trim().to_string(), v.trim().to_string());
+        }
+        return true;
+    }
+    t.is_empty()
 }
 
 /// Monotone piecewise cubic Hermite coefficients `[c0, c1, c2, c3]` in

@@ -8,7 +8,7 @@
 //!
 //! `cargo run --release -p shell --example driven_shell -- [N_ALONG,N_THROUGH] [OUT.csv]`
 
-use shell::analysis::driven::sample_driven_shell;
+use shell::analysis::driven::{sample_driven_shell, DEFAULT_PRESSURES, DEFAULT_STEPS};
 use shell::shells::double::double_names;
 use shell::shells::{DoubleShell, DoubleShellParams};
 
@@ -27,18 +27,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut s = DoubleShell::new(p)?;
     let newton = Default::default();
     let (up, down, _) = s.stable_states(&newton)?;
-    let pressures: Vec<f64> = [0.0, 1.0, 2.5, 5.0, 7.5, 10.0, 12.5, 15.0, 20.0]
-        .iter()
-        .map(|k| k * 1e3)
-        .collect();
     let clock = std::time::Instant::now();
     let table = sample_driven_shell(
         &s.problem,
         &up,
         &down,
         (double_names::BOND_CURVE, p.profile.thickness),
-        &pressures,
-        100,
+        &DEFAULT_PRESSURES,
+        DEFAULT_STEPS,
         &newton,
     )?;
     println!(

@@ -40,8 +40,10 @@ pub struct Verdict {
 
 /// How a result is judged.
 enum Test {
-    /// A count of shells: equal.
-    Count { study: usize, of: usize },
+    /// A count of shells of a published case (its built-in scenario; the
+    /// study's count from [`crate::commands::chain_fe::published_case`]):
+    /// equal.
+    Count { case: &'static str },
     /// A value: within a relative tolerance.
     Relative {
         study: f64,
@@ -96,7 +98,9 @@ fn claims() -> Vec<Claim> {
             figure: "fig8",
             key: "n10-forward_reached_in_order",
             scale: None,
-            test: Test::Count { study: 10, of: 10 },
+            test: Test::Count {
+                case: "n10-forward",
+            },
             docs: ARRAYS,
         },
         Claim {
@@ -104,7 +108,9 @@ fn claims() -> Vec<Claim> {
             figure: "fig8",
             key: "n10-backward_reached_in_order",
             scale: None,
-            test: Test::Count { study: 10, of: 10 },
+            test: Test::Count {
+                case: "n10-backward",
+            },
             docs: ARRAYS,
         },
         Claim {
@@ -112,7 +118,9 @@ fn claims() -> Vec<Claim> {
             figure: "fig8",
             key: "n12-forward_reached_in_order",
             scale: None,
-            test: Test::Count { study: 6, of: 12 },
+            test: Test::Count {
+                case: "n12-forward",
+            },
             docs: ARRAYS,
         },
         Claim {
@@ -120,7 +128,9 @@ fn claims() -> Vec<Claim> {
             figure: "fig8",
             key: "p10psi-forward_reached_in_order",
             scale: None,
-            test: Test::Count { study: 10, of: 10 },
+            test: Test::Count {
+                case: "p10psi-forward",
+            },
             docs: REDUCED,
         },
         Claim {
@@ -128,7 +138,9 @@ fn claims() -> Vec<Claim> {
             figure: "fe-array",
             key: "n10-forward_fe_switched",
             scale: None,
-            test: Test::Count { study: 10, of: 10 },
+            test: Test::Count {
+                case: "n10-forward",
+            },
             docs: REDUCED,
         },
         Claim {
@@ -170,7 +182,9 @@ pub fn verdicts(figures: &[Entry]) -> Vec<Verdict> {
             let get = |k: &str| numbers.and_then(|n| n.get(k)).and_then(|v| v.as_f64());
             let ours = get(c.key);
             let (study, ours_text, outcome, detail) = match c.test {
-                Test::Count { study, of } => {
+                Test::Count { case } => {
+                    let (study, of) =
+                        crate::commands::chain_fe::published_case(case).unwrap_or((0, 0));
                     let o = ours.map(|x| x.round() as usize);
                     let outcome = match o {
                         None => Outcome::NotComparable,
@@ -265,6 +279,18 @@ mod tests {
             files: Vec::new(),
             captions: Vec::new(),
             numbers: numbers.as_object().unwrap().clone(),
+        }
+    }
+
+    #[test]
+    fn every_counted_case_is_a_published_one() {
+        for c in claims() {
+            if let Test::Count { case } = c.test {
+                assert!(
+                    crate::commands::chain_fe::published_case(case).is_some(),
+                    "{case}"
+                );
+            }
         }
     }
 

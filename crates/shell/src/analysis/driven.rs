@@ -27,6 +27,14 @@ use crate::error::ShellError;
 use crate::material::NeoHookean;
 use crate::solver::{newton_with, LinearSystemSolver, NewtonParams};
 
+/// Cavity pressures sampled by default (Pa): the array's tanh drive raises
+/// the tube it compresses to about 7 kPa.
+pub const DEFAULT_PRESSURES: [f64; 10] =
+    [0.0, 1e3, 2.5e3, 5e3, 7.5e3, 10e3, 12.5e3, 15e3, 20e3, 25e3];
+
+/// Pole steps sampled by default between the two stable states.
+pub const DEFAULT_STEPS: usize = 100;
+
 /// One sampled equilibrium of the driven shell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DrivenPoint {

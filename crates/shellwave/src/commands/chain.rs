@@ -56,6 +56,7 @@ struct JsonOut<'a> {
     drive_table: Option<&'a str>,
     excitation: Excitation,
     max_outside_table_m: f64,
+    max_outside_drive_pa: f64,
     warnings: &'a [String],
     /// the study's outcome for a published case run as published
     study: Option<StudyOutcome>,
@@ -140,6 +141,7 @@ pub fn run(args: ChainArgs) -> Result<()> {
             drive_table: r.drive_table.as_deref(),
             excitation: r.excitation,
             max_outside_table_m: r.max_outside_table_m,
+            max_outside_drive_pa: r.max_outside_drive_pa,
             warnings: &r.warnings,
             study: study_outcome(&file, modified).map(|(switched, n)| StudyOutcome { switched, n }),
         };

@@ -430,14 +430,28 @@ fn write_plots(array: &FeArray, records: &[Record], dir: &Path) -> Result<()> {
 /// carried the N = 10 wave through; the counts of the 15-25 psi pulses are
 /// not stated.
 pub(crate) fn published(origin: &str) -> Option<(usize, usize)> {
-    let pulse = origin.contains("'p10psi-forward'") || origin.contains("'p10psi-backward'");
-    if origin.contains("'n10-forward'") || origin.contains("'n10-backward'") || pulse {
-        Some((10, 10))
-    } else if origin.contains("'n12-forward'") {
-        Some((6, 12))
-    } else {
-        None
-    }
+    let stem = origin
+        .strip_prefix("built-in scenario '")?
+        .strip_suffix('\'')?;
+    published_case(stem)
+}
+
+/// The study's outcomes of its published cases: built-in scenario,
+/// shells switched, of how many.
+pub(crate) const PUBLISHED: &[(&str, usize, usize)] = &[
+    ("n10-forward", 10, 10),
+    ("n10-backward", 10, 10),
+    ("p10psi-forward", 10, 10),
+    ("p10psi-backward", 10, 10),
+    ("n12-forward", 6, 12),
+];
+
+/// `(switched, of)` the study reports for the built-in scenario `stem`.
+pub(crate) fn published_case(stem: &str) -> Option<(usize, usize)> {
+    PUBLISHED
+        .iter()
+        .find(|p| p.0 == stem)
+        .map(|&(_, s, n)| (s, n))
 }
 
 fn print_summary(file: &ScenarioFile, o: &Outcome, modified: bool) {

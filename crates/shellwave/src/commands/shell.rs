@@ -1346,14 +1346,10 @@ fn run_double(args: &ShellArgs) -> Result<()> {
     )
 }
 
-/// Cavity pressures of `--drive-table` (Pa): the tanh drive's tube
-/// reaches about 7 kPa on the array's shell.
-const DRIVE_PRESSURES: [f64; 10] = [0.0, 1e3, 2.5e3, 5e3, 7.5e3, 10e3, 12.5e3, 15e3, 20e3, 25e3];
-
 /// `--drive-table`: the driven shell sampled ([`shell::analysis::driven`])
 /// and written to `drive.csv` in `--out`.
 fn write_drive_table(args: &ShellArgs, shell: &mut DoubleShell) -> Result<()> {
-    use shell::analysis::driven::sample_driven_shell;
+    use shell::analysis::driven::{sample_driven_shell, DEFAULT_PRESSURES, DEFAULT_STEPS};
     use shell::shells::double::double_names;
     let Some(dir) = &args.out else {
         bail!("--drive-table writes drive.csv: give --out");
@@ -1365,7 +1361,7 @@ fn write_drive_table(args: &ShellArgs, shell: &mut DoubleShell) -> Result<()> {
     if !args.json {
         eprintln!(
             "driven shell: pole cap held from the up to the down state under {} cavity pressures",
-            DRIVE_PRESSURES.len()
+            DEFAULT_PRESSURES.len()
         );
     }
     let clock = Instant::now();
@@ -1374,8 +1370,8 @@ fn write_drive_table(args: &ShellArgs, shell: &mut DoubleShell) -> Result<()> {
         &up,
         &down,
         (double_names::BOND_CURVE, shell.params.profile.thickness),
-        &DRIVE_PRESSURES,
-        100,
+        &DEFAULT_PRESSURES,
+        DEFAULT_STEPS,
         &newton,
     )
     .context("the driven shell's table")?;
